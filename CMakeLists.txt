@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.16)
+project(ksph LANGUAGES C CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(KSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(KSPH_BUILD_PERF "Build the benchmarks in perf/" ON)
+
+# Any Kokkos >= 3.4 found through Kokkos_ROOT / CMAKE_PREFIX_PATH (a user's own
+# Kokkos 4.x with CUDA works the same way).
+find_package(Kokkos 3.4 REQUIRED)
+# Kokkos-Kernels usually sits beside Kokkos: look there too.
+find_package(KokkosKernels REQUIRED HINTS ${Kokkos_ROOT} ${Kokkos_DIR}/../../..)
+set(_ksph_backends "")
+foreach(_b SERIAL OPENMP THREADS CUDA HIP SYCL)
+  kokkos_check(DEVICES ${_b} RETURN_VALUE _has)
+  if(_has)
+    list(APPEND _ksph_backends ${_b})
+  endif()
+endforeach()
+message(STATUS "ksph: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}")
+message(STATUS "ksph: Kokkos backends: ${_ksph_backends}")
+
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+# Interface target: the solver is header-only templates over Dim and the
+# execution space; the executables instantiate them.
+add_library(ksph_core INTERFACE)
+target_include_directories(ksph_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ksph_core INTERFACE Kokkos::kokkos Kokkos::kokkoskernels)
+# g++ vectorises no pair loop while std::sqrt keeps its errno path.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(ksph_core INTERFACE -fno-math-errno)
+endif()
+
+add_executable(ksph src/app/main.cpp)
+target_link_libraries(ksph PRIVATE ksph_core)
+
+if(KSPH_BUILD_PERF)
+  add_subdirectory(perf)
+endif()
+if(KSPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,44 @@
+#pragma once
+// The simulation domain: an axis-aligned box, periodic or walled per axis.
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ksph {
+
+template <int Dim>
+struct Box {
+  std::array<double, Dim> lo{};
+  std::array<double, Dim> extent{};
+  std::array<bool, Dim> periodic{};
+
+  double hi(int d) const { return lo[d] + extent[d]; }
+  double volume() const {
+    double v = 1.0;
+    for (int d = 0; d < Dim; ++d) v *= extent[d];
+    return v;
+  }
+  // Throws std::invalid_argument naming the axis on a zero, negative or non-finite extent.
+  void validate() const {
+    for (int d = 0; d < Dim; ++d) {
+      if (!std::isfinite(lo[d]) || !std::isfinite(extent[d]) || !(extent[d] > 0.0))
+        throw std::invalid_argument("box: extent along axis " + std::to_string(d) +
+                                    " must be a finite number > 0 (got " + std::to_string(extent[d]) +
+                                    ", lower corner " + std::to_string(lo[d]) + ")");
+    }
+  }
+};
+
+template <int Dim>
+Box<Dim> make_box(std::array<double, Dim> lo, std::array<double, Dim> hi, std::array<bool, Dim> periodic) {
+  Box<Dim> b;
+  for (int d = 0; d < Dim; ++d) {
+    b.lo[d] = lo[d];
+    b.extent[d] = hi[d] - lo[d];
+    b.periodic[d] = periodic[d];
+  }
+  return b;
+}
+
+}  // namespace ksph

@@ -1,0 +1,39 @@
+#pragma once
+// The one place that hides Kokkos 3.4 / 4.x differences.
+// Math functions live in Kokkos::Experimental in 3.x and in Kokkos in 4.x
+// (without an Experimental alias), so kernels call ksph::math::* instead.
+#include <Kokkos_Core.hpp>
+
+namespace ksph::math {
+
+#if KOKKOS_VERSION >= 40000
+using Kokkos::cbrt;
+using Kokkos::cos;
+using Kokkos::exp;
+using Kokkos::fabs;
+using Kokkos::floor;
+using Kokkos::log;
+using Kokkos::pow;
+using Kokkos::sin;
+using Kokkos::sqrt;
+#else
+using Kokkos::Experimental::cbrt;
+using Kokkos::Experimental::cos;
+using Kokkos::Experimental::exp;
+using Kokkos::Experimental::fabs;
+using Kokkos::Experimental::floor;
+using Kokkos::Experimental::log;
+using Kokkos::Experimental::pow;
+using Kokkos::Experimental::sin;
+using Kokkos::Experimental::sqrt;
+#endif
+
+template <class T>
+KOKKOS_INLINE_FUNCTION constexpr T min(T a, T b) { return a < b ? a : b; }
+template <class T>
+KOKKOS_INLINE_FUNCTION constexpr T max(T a, T b) { return a < b ? b : a; }
+
+// NaN test that survives -ffast-math style flags (no reliance on isnan).
+KOKKOS_INLINE_FUNCTION bool is_finite(double x) { return x - x == 0.0; }
+
+}  // namespace ksph::math

@@ -1,0 +1,109 @@
+#pragma once
+// ParticleSet: structure-of-arrays particle storage in Kokkos Views.
+// One View per scalar attribute, one LayoutLeft View (a contiguous array per
+// component) per vector attribute, a unique 64-bit id per particle. Attributes
+// not in the FieldSet are never allocated.
+#include <array>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+#include "core/fields.hpp"
+#include "core/types.hpp"
+
+namespace ksph {
+
+namespace detail {
+// new a[k] = old a[perm[k]], through a scratch buffer of at least n 8-byte slots.
+// A free function: nvcc forbids extended lambdas in private member functions.
+template <class Space, class View>
+void permute(const View& a, const IndexView<Space>& perm, Real* scratch, int n) {
+  using T = typename View::non_const_value_type;
+  static_assert(sizeof(T) <= sizeof(Real), "scratch holds 8-byte values");
+  Kokkos::View<T*, typename Space::memory_space, Kokkos::MemoryUnmanaged> tmp(reinterpret_cast<T*>(scratch), n);
+  Kokkos::parallel_for("ksph::reorder::gather", Kokkos::RangePolicy<Space>(0, n),
+                       KOKKOS_LAMBDA(int k) { tmp(k) = a(perm(k)); });
+  Kokkos::parallel_for("ksph::reorder::copy_back", Kokkos::RangePolicy<Space>(0, n),
+                       KOKKOS_LAMBDA(int k) { a(k) = tmp(k); });
+}
+}  // namespace detail
+
+template <int Dim, class Space = Kokkos::DefaultExecutionSpace>
+class ParticleSet {
+ public:
+  static constexpr int dim = Dim;
+  using execution_space = Space;
+  using Scalars = ScalarView<Space>;
+  using Vectors = VectorView<Dim, Space>;
+  using Ids = IdView<Space>;
+
+  ParticleSet() = default;
+  ParticleSet(std::size_t n, const FieldSet& fields) : fields_(fields) { allocate(n); }
+
+  std::size_t size() const { return n_; }
+  const FieldSet& fields() const { return fields_; }
+  bool has(Scalar f) const { return fields_.has(f); }
+  bool has(Vector f) const { return fields_.has(f); }
+
+  Scalars scalar(Scalar f) const {
+    if (!has(f)) missing(kScalarNames[static_cast<int>(f)]);
+    return scalars_[static_cast<int>(f)];
+  }
+  Vectors vector(Vector f) const {
+    if (!has(f)) missing(kVectorNames[static_cast<int>(f)]);
+    return vectors_[static_cast<int>(f)];
+  }
+  Vectors position() const { return vector(Vector::Position); }
+  Vectors velocity() const { return vector(Vector::Velocity); }
+  Scalars mass() const { return scalar(Scalar::Mass); }
+  Ids ids() const { return ids_; }
+
+  // Bytes of particle storage per particle (what the run's FieldSet costs).
+  std::size_t bytes_per_particle() const {
+    return sizeof(ParticleId) +
+           sizeof(Real) * (fields_.scalar_count() + Dim * fields_.vector_count());
+  }
+
+  // Reorders every allocated attribute: new[k] = old[perm[k]]. perm must be a
+  // permutation of 0..size()-1. Uses one scratch buffer, reused across calls.
+  void reorder(const IndexView<Space>& perm) {
+    if (perm.extent(0) < n_) throw std::invalid_argument("ParticleSet::reorder: permutation too short");
+    if (scratch_.extent(0) < n_) scratch_ = Kokkos::View<Real*, typename Space::memory_space>(
+                                     Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::scratch"), n_);
+    for (int f = 0; f < kScalarCount; ++f)
+      if (fields_.has(static_cast<Scalar>(f))) permute(scalars_[f], perm);
+    for (int f = 0; f < kVectorCount; ++f)
+      if (fields_.has(static_cast<Vector>(f)))
+        for (int d = 0; d < Dim; ++d) permute(Kokkos::subview(vectors_[f], Kokkos::ALL, d), perm);
+    permute(ids_, perm);
+  }
+
+ private:
+  [[noreturn]] static void missing(std::string_view name) {
+    throw std::logic_error("ParticleSet: attribute '" + std::string(name) +
+                           "' is used but was not allocated for this run");
+  }
+
+  void allocate(std::size_t n) {
+    n_ = n;
+    for (int f = 0; f < kScalarCount; ++f)
+      if (fields_.has(static_cast<Scalar>(f))) scalars_[f] = Scalars(std::string(kScalarNames[f]), n);
+    for (int f = 0; f < kVectorCount; ++f)
+      if (fields_.has(static_cast<Vector>(f))) vectors_[f] = Vectors(std::string(kVectorNames[f]), n);
+    ids_ = Ids("ParticleIDs", n);
+  }
+
+  template <class View>
+  void permute(const View& a, const IndexView<Space>& perm) {
+    detail::permute<Space>(a, perm, scratch_.data(), static_cast<int>(n_));
+  }
+
+  std::size_t n_ = 0;
+  FieldSet fields_;
+  std::array<Scalars, kScalarCount> scalars_;
+  std::array<Vectors, kVectorCount> vectors_;
+  Ids ids_;
+  Kokkos::View<Real*, typename Space::memory_space> scratch_;
+};
+
+}  // namespace ksph

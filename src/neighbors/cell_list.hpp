@@ -1,0 +1,136 @@
+#pragma once
+// Counting-sort cell list: cell index per particle -> per-cell counts (atomics)
+// -> exclusive parallel_scan offsets -> scatter into a permutation, sorted by
+// particle index within each cell so the order never depends on thread timing.
+// Views grow only when the particle or cell count grows.
+#include <cstddef>
+#include <utility>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/types.hpp"
+#include "neighbors/cell_grid.hpp"
+
+namespace ksph {
+
+template <int Dim, class Space = Kokkos::DefaultExecutionSpace>
+class CellList {
+ public:
+  using Index = IndexView<Space>;
+
+  // Bins the first n particles of x. Throws std::invalid_argument on NaN/inf
+  // positions or positions outside the box (the drift wraps periodic axes).
+  void build(const CellGrid<Dim>& grid, const VectorView<Dim, Space>& x, std::size_t n) {
+    grid_ = grid;
+    n_ = n;
+    reordered_ = false;
+    grow(n, static_cast<std::size_t>(grid.total));
+    check_positions(grid, x, static_cast<int>(n));
+    detail_build(grid, x, static_cast<int>(n));
+  }
+
+  // Call after ParticleSet::reorder(permutation()): particle k now sits in slot k.
+  void mark_reordered() { reordered_ = true; }
+  bool reordered() const { return reordered_; }
+
+  const CellGrid<Dim>& grid() const { return grid_; }
+  std::size_t size() const { return n_; }
+  int cell_count() const { return grid_.total; }
+  // cell of each particle (in the order the particles had at build time)
+  auto cell_index() const { return Kokkos::subview(cell_of_, std::pair<std::size_t, std::size_t>(0, n_)); }
+  auto counts() const { return Kokkos::subview(counts_, std::pair<std::size_t, std::size_t>(0, grid_.total)); }
+  // offsets(c) .. offsets(c+1) are cell c's slots; offsets(cell_count()) == size()
+  auto offsets() const { return Kokkos::subview(offsets_, std::pair<std::size_t, std::size_t>(0, grid_.total + 1)); }
+  // slot k -> index of the particle in it (build-time order)
+  auto permutation() const { return Kokkos::subview(perm_, std::pair<std::size_t, std::size_t>(0, n_)); }
+
+  // Public only because nvcc forbids device lambdas in private member functions.
+  void check_positions(const CellGrid<Dim>& g, const VectorView<Dim, Space>& x, int n) const {
+    int first_bad = n;
+    Kokkos::parallel_reduce(
+        "ksph::cells::check", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(int i, int& bad) {
+          bool ok = true;
+          for (int d = 0; d < Dim; ++d) {
+            const double xi = x(i, d);
+            ok = ok && math::is_finite(xi) && xi >= g.lo[d] && xi <= g.lo[d] + g.extent[d];
+          }
+          if (!ok && i < bad) bad = i;
+        },
+        Kokkos::Min<int>(first_bad));
+    if (first_bad < n) {
+      auto xi = Kokkos::create_mirror_view(Kokkos::subview(x, first_bad, Kokkos::ALL));
+      Kokkos::deep_copy(xi, Kokkos::subview(x, first_bad, Kokkos::ALL));
+      std::ostringstream msg;
+      msg << "neighbour search: particle " << first_bad << " has position (";
+      for (int d = 0; d < Dim; ++d) msg << (d ? ", " : "") << xi(d);
+      msg << "), which is not a finite point inside the box [";
+      for (int d = 0; d < Dim; ++d) msg << (d ? ", " : "") << g.lo[d] << ".." << g.lo[d] + g.extent[d];
+      msg << "]";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+
+  void detail_build(const CellGrid<Dim>& g, const VectorView<Dim, Space>& x, int n) {
+    const int nc = g.total;
+    auto cell_of = cell_of_;
+    auto counts = counts_;
+    auto offsets = offsets_;
+    auto cursor = cursor_;
+    auto perm = perm_;
+    Kokkos::parallel_for("ksph::cells::zero", Kokkos::RangePolicy<Space>(0, nc), KOKKOS_LAMBDA(int c) {
+      counts(c) = 0;
+      cursor(c) = 0;
+    });
+    Kokkos::parallel_for("ksph::cells::count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+      int c[Dim];
+      for (int d = 0; d < Dim; ++d) c[d] = g.coord(x(i, d), d);
+      const int idx = g.linear(c);
+      cell_of(i) = idx;
+      Kokkos::atomic_increment(&counts(idx));
+    });
+    Kokkos::parallel_scan("ksph::cells::offset_scan", Kokkos::RangePolicy<Space>(0, nc + 1),
+                          KOKKOS_LAMBDA(int c, int& sum, bool final) {
+                            const int cnt = c < nc ? counts(c) : 0;
+                            if (final) offsets(c) = sum;
+                            sum += cnt;
+                          });
+    Kokkos::parallel_for("ksph::cells::scatter", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+      const int c = cell_of(i);
+      perm(offsets(c) + Kokkos::atomic_fetch_add(&cursor(c), 1)) = i;
+    });
+    // Insertion sort per cell (cells hold tens of particles): deterministic order.
+    Kokkos::parallel_for("ksph::cells::sort", Kokkos::RangePolicy<Space>(0, nc), KOKKOS_LAMBDA(int c) {
+      const int b = offsets(c), e = offsets(c + 1);
+      for (int k = b + 1; k < e; ++k) {
+        const int v = perm(k);
+        int m = k - 1;
+        while (m >= b && perm(m) > v) {
+          perm(m + 1) = perm(m);
+          --m;
+        }
+        perm(m + 1) = v;
+      }
+    });
+  }
+
+ private:
+  void grow(std::size_t n, std::size_t nc) {
+    if (cell_of_.extent(0) < n) {
+      cell_of_ = Index(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::cells::cell_of"), n);
+      perm_ = Index(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::cells::permutation"), n);
+    }
+    if (counts_.extent(0) < nc) {
+      counts_ = Index("ksph::cells::counts", nc);
+      cursor_ = Index("ksph::cells::cursor", nc);
+      offsets_ = Index("ksph::cells::offsets", nc + 1);
+    }
+  }
+
+  CellGrid<Dim> grid_{};
+  std::size_t n_ = 0;
+  bool reordered_ = false;
+  Index cell_of_, counts_, cursor_, offsets_, perm_;
+};
+
+}  // namespace ksph

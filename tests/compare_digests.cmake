@@ -1,0 +1,12 @@
+# Runs the digest program with 1 and 2 threads; fails unless the digests match.
+foreach(t 1 2)
+  execute_process(COMMAND ${PROG} --kokkos-threads=${t} OUTPUT_VARIABLE out_${t} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "digest run with ${t} threads failed (${rc})")
+  endif()
+  string(REGEX MATCH "digest=[0-9a-f]+" d_${t} "${out_${t}}")
+  message(STATUS "${out_${t}}")
+endforeach()
+if(NOT d_1 OR NOT d_1 STREQUAL d_2)
+  message(FATAL_ERROR "neighbour sum differs between 1 and 2 threads: '${d_1}' vs '${d_2}'")
+endif()

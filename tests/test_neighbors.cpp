@@ -1,0 +1,205 @@
+// Neighbour sets from the cell list equal an O(N^2) brute-force search.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "neighbor_functors.hpp"
+#include "neighbors/neighbor_loop.hpp"
+#include "test_support.hpp"
+
+namespace ksph::test {
+namespace {
+
+template <int Dim>
+using NeighborMap = std::map<ParticleId, std::vector<std::pair<ParticleId, double>>>;
+
+// Brute force on the host, with the minimum image on periodic axes.
+template <int Dim>
+NeighborMap<Dim> brute_force(const Points<Dim>& p, const Box<Dim>& box, double radius) {
+  NeighborMap<Dim> out;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    auto& list = out[1000 + 7 * i];
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      if (i == j) continue;
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        double dx = p[i][d] - p[j][d];
+        if (box.periodic[d]) dx -= box.extent[d] * std::round(dx / box.extent[d]);
+        r2 += dx * dx;
+      }
+      if (r2 < radius * radius) list.emplace_back(1000 + 7 * j, std::sqrt(r2));
+    }
+    std::sort(list.begin(), list.end());
+  }
+  return out;
+}
+
+// Neighbour lists through the cell list and the team loop, keyed by id.
+template <int Dim, class Space>
+NeighborMap<Dim> cell_search(ParticleSet<Dim, Space>& ps, const Box<Dim>& box, double radius, bool reorder) {
+  CellList<Dim, Space> cells;
+  cells.build(make_cell_grid(box, radius, ps.size()), ps.position(), ps.size());
+  if (reorder) {
+    ps.reorder(cells.permutation());
+    cells.mark_reordered();
+  }
+  const int n = static_cast<int>(ps.size());
+  IndexView<Space> count("count", n), start("start", n + 1);
+  for_each_neighbor("test::count", cells, ps.position(), CountNeighbors<Dim, Space>{radius * radius, count});
+  int total = 0;
+  Kokkos::parallel_scan(Kokkos::RangePolicy<Space>(0, n + 1), KOKKOS_LAMBDA(int i, int& s, bool final) {
+    if (final) start(i) = s;
+    if (i < n) s += count(i);
+  }, total);
+  IdView<Space> nbr_id("nbr_id", total);
+  ScalarView<Space> nbr_dist("nbr_dist", total);
+  for_each_neighbor("test::list", cells, ps.position(),
+                    ListNeighbors<Dim, Space>{radius * radius, start, ps.ids(), nbr_id, nbr_dist});
+  auto h_start = to_host(start);
+  auto h_ids = to_host(ps.ids());
+  auto h_nid = to_host(nbr_id);
+  auto h_nd = to_host(nbr_dist);
+  NeighborMap<Dim> out;
+  for (int i = 0; i < n; ++i) {
+    auto& list = out[h_ids(i)];
+    for (int k = h_start(i); k < h_start(i + 1); ++k) list.emplace_back(h_nid(k), h_nd(k));
+    std::sort(list.begin(), list.end());
+  }
+  return out;
+}
+
+// Returns the number of pairs compared, so callers can check the case is not vacuous.
+template <int Dim>
+std::size_t expect_same(const NeighborMap<Dim>& got, const NeighborMap<Dim>& want) {
+  EXPECT_EQ(got.size(), want.size());
+  std::size_t pairs = 0;
+  for (const auto& [id, list] : want) {
+    const auto it = got.find(id);
+    EXPECT_NE(it, got.end()) << "id " << id << " lost";
+    if (it == got.end()) return 0;
+    EXPECT_EQ(it->second.size(), list.size()) << "neighbour count of id " << id;
+    if (it->second.size() != list.size()) return 0;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      EXPECT_EQ(it->second[k].first, list[k].first) << "id " << id;
+      EXPECT_NEAR(it->second[k].second, list[k].second, 1e-12) << "id " << id;
+    }
+    pairs += list.size();
+  }
+  return pairs;
+}
+
+template <class C>
+class NeighborSearch : public ::testing::Test {};
+TYPED_TEST_SUITE(NeighborSearch, AllConfigs, ConfigName);
+
+template <int Dim>
+Box<Dim> unit_box(std::array<bool, Dim> periodic, double scale = 1.0) {
+  Box<Dim> b;
+  for (int d = 0; d < Dim; ++d) b.lo[d] = -0.3 * scale, b.extent[d] = scale * (1.0 + 0.2 * d), b.periodic[d] = periodic[d];
+  return b;
+}
+
+template <int Dim>
+std::array<double, Dim> hi_of(const Box<Dim>& b) {
+  std::array<double, Dim> h;
+  for (int d = 0; d < Dim; ++d) h[d] = b.lo[d] + b.extent[d];
+  return h;
+}
+
+TYPED_TEST(NeighborSearch, RandomMatchesBruteForce) {
+  constexpr int D = TypeParam::dim;
+  using S = typename TypeParam::space;
+  const std::size_t n = D == 1 ? 400 : (D == 2 ? 900 : 1000);
+  for (int pattern = 0; pattern < (1 << D); ++pattern) {
+    std::array<bool, D> periodic;
+    for (int d = 0; d < D; ++d) periodic[d] = (pattern >> d) & 1;
+    const Box<D> box = unit_box<D>(periodic);
+    const auto pts = random_points<D>(n, box.lo, hi_of(box), 17 + pattern);
+    for (double radius : {0.03, 0.11, 0.29, 0.45}) {
+      for (bool reorder : {false, true}) {
+        SCOPED_TRACE("periodic pattern " + std::to_string(pattern) + ", radius " + std::to_string(radius) +
+                     (reorder ? ", reordered" : ", unordered"));
+        auto ps = make_particles<D, S>(pts);
+        EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, reorder), brute_force<D>(pts, box, radius)), 0u);
+      }
+    }
+  }
+}
+
+TYPED_TEST(NeighborSearch, LatticeMatchesBruteForce) {
+  constexpr int D = TypeParam::dim;
+  using S = typename TypeParam::space;
+  // A lattice puts many pairs exactly at multiples of the spacing: a cutoff at
+  // 1.5 and 2.5 spacings keeps the comparison away from exact ties.
+  const int side = D == 1 ? 64 : (D == 2 ? 24 : 10);
+  const double dx = 1.0 / side;
+  Points<D> pts;
+  std::array<int, D> c{};
+  for (int k = 0; k < static_cast<int>(std::pow(side, D)); ++k) {
+    int r = k;
+    std::array<double, D> p;
+    for (int d = 0; d < D; ++d) c[d] = r % side, r /= side, p[d] = (c[d] + 0.5) * dx;
+    pts.push_back(p);
+  }
+  for (bool periodic : {false, true}) {
+    Box<D> box;
+    for (int d = 0; d < D; ++d) box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = periodic;
+    for (double radius : {1.5 * dx, 2.5 * dx}) {
+      auto ps = make_particles<D, S>(pts);
+      EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, true), brute_force<D>(pts, box, radius)), pts.size());
+    }
+  }
+}
+
+TYPED_TEST(NeighborSearch, EdgeCases) {
+  constexpr int D = TypeParam::dim;
+  using S = typename TypeParam::space;
+  std::array<bool, D> all_periodic, none_periodic;
+  all_periodic.fill(true);
+  none_periodic.fill(false);
+  const Box<D> per = unit_box<D>(all_periodic), wall = unit_box<D>(none_periodic);
+  {  // N = 0 and N = 1
+    Points<D> none, one(1, per.lo);
+    auto p0 = make_particles<D, S>(none);
+    EXPECT_TRUE(cell_search(p0, per, 0.1, true).empty());
+    auto p1 = make_particles<D, S>(one);
+    auto got = cell_search(p1, wall, 0.1, true);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_TRUE(got.begin()->second.empty());
+  }
+  {  // every particle in one cell, most cells empty
+    auto pts2 = random_points<D>(60, per.lo, per.lo, 4);
+    std::mt19937_64 rng(5);
+    for (auto& p : pts2)
+      for (int d = 0; d < D; ++d) p[d] += 0.01 * std::uniform_real_distribution<double>(0, 1)(rng);
+    for (const Box<D>& box : {per, wall}) {
+      auto ps = make_particles<D, S>(pts2);
+      expect_same<D>(cell_search(ps, box, 0.05, true), brute_force<D>(pts2, box, 0.05));
+    }
+  }
+  {  // particles exactly on the upper and lower edges of the box
+    auto pts = random_points<D>(200, per.lo, hi_of(per), 6);
+    for (int d = 0; d < D; ++d) pts[d][d] = per.lo[d] + per.extent[d], pts[D + d][d] = per.lo[d];
+    for (const Box<D>& box : {per, wall}) {
+      auto ps = make_particles<D, S>(pts);
+      expect_same<D>(cell_search(ps, box, 0.15, false), brute_force<D>(pts, box, 0.15));
+    }
+  }
+  {  // fewer than 3 cells along periodic axes: each neighbour counted once
+    auto pts = random_points<D>(120, per.lo, hi_of(per), 7);
+    for (double radius : {0.34, 0.45}) {  // 2 cells, then 2 or 1 cells per axis
+      auto ps = make_particles<D, S>(pts);
+      expect_same<D>(cell_search(ps, per, radius, true), brute_force<D>(pts, per, radius));
+    }
+  }
+  {  // radius larger than the whole box on walled axes: everybody is a neighbour
+    auto pts = random_points<D>(80, wall.lo, hi_of(wall), 8);
+    auto ps = make_particles<D, S>(pts);
+    const auto got = cell_search(ps, wall, 10.0, true);
+    for (const auto& [id, list] : got) EXPECT_EQ(list.size(), pts.size() - 1);
+    expect_same<D>(got, brute_force<D>(pts, wall, 10.0));
+  }
+}
+
+}  // namespace
+}  // namespace ksph::test
