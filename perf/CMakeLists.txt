@@ -1,1 +1,2 @@
-
+add_executable(bench_neighbors bench_neighbors.cpp)
+target_link_libraries(bench_neighbors PRIVATE ksph_core)

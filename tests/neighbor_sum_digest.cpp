@@ -6,8 +6,8 @@
 #include <cstring>
 #include <random>
 
-#include "neighbors/neighbor_loop.hpp"
 #include "core/particle_set.hpp"
+#include "neighbors/neighbor_loop.hpp"
 
 namespace {
 constexpr int D = 3;

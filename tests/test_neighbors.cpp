@@ -47,10 +47,13 @@ NeighborMap<Dim> cell_search(ParticleSet<Dim, Space>& ps, const Box<Dim>& box, d
   IndexView<Space> count("count", n), start("start", n + 1);
   for_each_neighbor("test::count", cells, ps.position(), CountNeighbors<Dim, Space>{radius * radius, count});
   int total = 0;
-  Kokkos::parallel_scan(Kokkos::RangePolicy<Space>(0, n + 1), KOKKOS_LAMBDA(int i, int& s, bool final) {
-    if (final) start(i) = s;
-    if (i < n) s += count(i);
-  }, total);
+  Kokkos::parallel_scan(
+      Kokkos::RangePolicy<Space>(0, n + 1),
+      KOKKOS_LAMBDA(int i, int& s, bool final) {
+        if (final) start(i) = s;
+        if (i < n) s += count(i);
+      },
+      total);
   IdView<Space> nbr_id("nbr_id", total);
   ScalarView<Space> nbr_dist("nbr_dist", total);
   for_each_neighbor("test::list", cells, ps.position(),
@@ -95,7 +98,8 @@ TYPED_TEST_SUITE(NeighborSearch, AllConfigs, ConfigName);
 template <int Dim>
 Box<Dim> unit_box(std::array<bool, Dim> periodic, double scale = 1.0) {
   Box<Dim> b;
-  for (int d = 0; d < Dim; ++d) b.lo[d] = -0.3 * scale, b.extent[d] = scale * (1.0 + 0.2 * d), b.periodic[d] = periodic[d];
+  for (int d = 0; d < Dim; ++d)
+    b.lo[d] = -0.3 * scale, b.extent[d] = scale * (1.0 + 0.2 * d), b.periodic[d] = periodic[d];
   return b;
 }
 
@@ -120,7 +124,8 @@ TYPED_TEST(NeighborSearch, RandomMatchesBruteForce) {
         SCOPED_TRACE("periodic pattern " + std::to_string(pattern) + ", radius " + std::to_string(radius) +
                      (reorder ? ", reordered" : ", unordered"));
         auto ps = make_particles<D, S>(pts);
-        EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, reorder), brute_force<D>(pts, box, radius)), 0u);
+        EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, reorder), brute_force<D>(pts, box, radius)),
+                  0u);
       }
     }
   }
@@ -146,7 +151,8 @@ TYPED_TEST(NeighborSearch, LatticeMatchesBruteForce) {
     for (int d = 0; d < D; ++d) box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = periodic;
     for (double radius : {1.5 * dx, 2.5 * dx}) {
       auto ps = make_particles<D, S>(pts);
-      EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, true), brute_force<D>(pts, box, radius)), pts.size());
+      EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, true), brute_force<D>(pts, box, radius)),
+                pts.size());
     }
   }
 }

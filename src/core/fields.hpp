@@ -10,17 +10,17 @@ enum class Scalar : int {
   Mass,
   Density,
   SmoothingLength,
-  InternalEnergy,   // u, specific internal energy (density-energy formulation)
-  Entropy,          // A in P = A rho^gamma (density-entropy formulation)
+  InternalEnergy,  // u, specific internal energy (density-energy formulation)
+  Entropy,         // A in P = A rho^gamma (density-entropy formulation)
   Pressure,
   SoundSpeed,
-  Omega,            // grad-h correction factor
-  ThermalRate,      // du/dt or dA/dt
-  ViscosityAlpha,   // per-particle alpha of a time-dependent switch
-  AlphaRate,        // d alpha / dt
-  DivV,             // velocity divergence
-  CurlV,            // |curl v| (Balsara switch)
-  SignalSpeed,      // max signal velocity over neighbours (time step)
+  Omega,           // grad-h correction factor
+  ThermalRate,     // du/dt or dA/dt
+  ViscosityAlpha,  // per-particle alpha of a time-dependent switch
+  AlphaRate,       // d alpha / dt
+  DivV,            // velocity divergence
+  CurlV,           // |curl v| (Balsara switch)
+  SignalSpeed,     // max signal velocity over neighbours (time step)
   NeighborCount,
   Count
 };
@@ -29,7 +29,7 @@ enum class Vector : int {
   Position,
   Velocity,
   Acceleration,
-  VelocityHalf,     // leapfrog half-step velocity
+  VelocityHalf,  // leapfrog half-step velocity
   Count
 };
 
@@ -38,9 +38,9 @@ inline constexpr int kVectorCount = static_cast<int>(Vector::Count);
 
 // Names as they appear in snapshots (SWIFT/GADGET conventions where one exists).
 inline constexpr std::array<std::string_view, kScalarCount> kScalarNames = {
-    "Masses",      "Density",     "SmoothingLength", "InternalEnergy", "Entropy",
-    "Pressure",    "SoundSpeed",  "Omega",           "ThermalRate",    "ViscosityAlpha",
-    "AlphaRate",   "VelocityDivergence", "VelocityCurl", "SignalSpeed", "NeighborCount"};
+    "Masses",       "Density",     "SmoothingLength", "InternalEnergy", "Entropy",   "Pressure",
+    "SoundSpeed",   "Omega",       "ThermalRate",     "ViscosityAlpha", "AlphaRate", "VelocityDivergence",
+    "VelocityCurl", "SignalSpeed", "NeighborCount"};
 inline constexpr std::array<std::string_view, kVectorCount> kVectorNames = {
     "Coordinates", "Velocities", "Accelerations", "VelocitiesHalf"};
 
@@ -52,8 +52,14 @@ class FieldSet {
     add(Vector::Velocity);
     add(Scalar::Mass);
   }
-  FieldSet& add(Scalar f) { scalars_.set(static_cast<int>(f)); return *this; }
-  FieldSet& add(Vector f) { vectors_.set(static_cast<int>(f)); return *this; }
+  FieldSet& add(Scalar f) {
+    scalars_.set(static_cast<int>(f));
+    return *this;
+  }
+  FieldSet& add(Vector f) {
+    vectors_.set(static_cast<int>(f));
+    return *this;
+  }
   bool has(Scalar f) const { return scalars_.test(static_cast<int>(f)); }
   bool has(Vector f) const { return vectors_.test(static_cast<int>(f)); }
   int scalar_count() const { return static_cast<int>(scalars_.count()); }

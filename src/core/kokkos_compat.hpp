@@ -29,9 +29,13 @@ using Kokkos::Experimental::sqrt;
 #endif
 
 template <class T>
-KOKKOS_INLINE_FUNCTION constexpr T min(T a, T b) { return a < b ? a : b; }
+KOKKOS_INLINE_FUNCTION constexpr T min(T a, T b) {
+  return a < b ? a : b;
+}
 template <class T>
-KOKKOS_INLINE_FUNCTION constexpr T max(T a, T b) { return a < b ? b : a; }
+KOKKOS_INLINE_FUNCTION constexpr T max(T a, T b) {
+  return a < b ? b : a;
+}
 
 // NaN test that survives -ffast-math style flags (no reliance on isnan).
 KOKKOS_INLINE_FUNCTION bool is_finite(double x) { return x - x == 0.0; }

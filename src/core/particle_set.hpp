@@ -20,11 +20,13 @@ template <class Space, class View>
 void permute(const View& a, const IndexView<Space>& perm, Real* scratch, int n) {
   using T = typename View::non_const_value_type;
   static_assert(sizeof(T) <= sizeof(Real), "scratch holds 8-byte values");
-  Kokkos::View<T*, typename Space::memory_space, Kokkos::MemoryUnmanaged> tmp(reinterpret_cast<T*>(scratch), n);
-  Kokkos::parallel_for("ksph::reorder::gather", Kokkos::RangePolicy<Space>(0, n),
-                       KOKKOS_LAMBDA(int k) { tmp(k) = a(perm(k)); });
-  Kokkos::parallel_for("ksph::reorder::copy_back", Kokkos::RangePolicy<Space>(0, n),
-                       KOKKOS_LAMBDA(int k) { a(k) = tmp(k); });
+  Kokkos::View<T*, typename Space::memory_space, Kokkos::MemoryUnmanaged> tmp(reinterpret_cast<T*>(scratch),
+                                                                              n);
+  Kokkos::parallel_for(
+      "ksph::reorder::gather", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int k) { tmp(k) = a(perm(k)); });
+  Kokkos::parallel_for(
+      "ksph::reorder::copy_back", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int k) { a(k) = tmp(k); });
 }
 }  // namespace detail
 
@@ -60,16 +62,16 @@ class ParticleSet {
 
   // Bytes of particle storage per particle (what the run's FieldSet costs).
   std::size_t bytes_per_particle() const {
-    return sizeof(ParticleId) +
-           sizeof(Real) * (fields_.scalar_count() + Dim * fields_.vector_count());
+    return sizeof(ParticleId) + sizeof(Real) * (fields_.scalar_count() + Dim * fields_.vector_count());
   }
 
   // Reorders every allocated attribute: new[k] = old[perm[k]]. perm must be a
   // permutation of 0..size()-1. Uses one scratch buffer, reused across calls.
   void reorder(const IndexView<Space>& perm) {
     if (perm.extent(0) < n_) throw std::invalid_argument("ParticleSet::reorder: permutation too short");
-    if (scratch_.extent(0) < n_) scratch_ = Kokkos::View<Real*, typename Space::memory_space>(
-                                     Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::scratch"), n_);
+    if (scratch_.extent(0) < n_)
+      scratch_ = Kokkos::View<Real*, typename Space::memory_space>(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::scratch"), n_);
     for (int f = 0; f < kScalarCount; ++f)
       if (fields_.has(static_cast<Scalar>(f))) permute(scalars_[f], perm);
     for (int f = 0; f < kVectorCount; ++f)

@@ -18,19 +18,15 @@ struct CellGrid {
   double inv_cell[Dim];  // cells per unit length
   int n[Dim];            // cells per axis
   bool periodic[Dim];
-  int total;             // number of cells
-  double radius;         // the search radius the grid was made for
+  int total;      // number of cells
+  double radius;  // the search radius the grid was made for
 
-  // Cell coordinate along axis d; wraps on periodic axes, clamps the upper edge otherwise.
+  // Cell coordinate along axis d of a point inside the box (periodic axes:
+  // inside [lo, hi), which CellList::build ensures). Clamped, so round-off at
+  // the upper edge never yields a cell the point is not next to.
   KOKKOS_INLINE_FUNCTION int coord(double x, int d) const {
-    int c = static_cast<int>(math::floor((x - lo[d]) * inv_cell[d]));
-    if (periodic[d]) {
-      c %= n[d];
-      if (c < 0) c += n[d];
-    } else {
-      c = c < 0 ? 0 : (c >= n[d] ? n[d] - 1 : c);
-    }
-    return c;
+    const int c = static_cast<int>(math::floor((x - lo[d]) * inv_cell[d]));
+    return c < 0 ? 0 : (c >= n[d] ? n[d] - 1 : c);
   }
   // Axis 0 runs fastest, so the cells adjacent along x are neighbours in memory.
   KOKKOS_INLINE_FUNCTION int linear(const int (&c)[Dim]) const {
@@ -62,8 +58,8 @@ CellGrid<Dim> make_cell_grid(const Box<Dim>& box, double radius, std::size_t n_p
   for (int d = 0; d < Dim; ++d)
     if (box.periodic[d] && radius > 0.5 * box.extent[d])
       throw std::invalid_argument("neighbour search: radius " + std::to_string(radius) +
-                                  " exceeds half the periodic box along axis " + std::to_string(d) +
-                                  " (" + std::to_string(0.5 * box.extent[d]) +
+                                  " exceeds half the periodic box along axis " + std::to_string(d) + " (" +
+                                  std::to_string(0.5 * box.extent[d]) +
                                   "); a particle would see its neighbours' periodic images twice");
   CellGrid<Dim> g{};
   double width = radius;

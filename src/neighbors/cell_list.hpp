@@ -4,9 +4,9 @@
 // particle index within each cell so the order never depends on thread timing.
 // Views grow only when the particle or cell count grows.
 #include <cstddef>
-#include <utility>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "core/types.hpp"
 #include "neighbors/cell_grid.hpp"
@@ -20,6 +20,8 @@ class CellList {
 
   // Bins the first n particles of x. Throws std::invalid_argument on NaN/inf
   // positions or positions outside the box (the drift wraps periodic axes).
+  // A particle exactly on the upper face of a periodic axis is moved to the
+  // lower face, so every particle lies inside its cell.
   void build(const CellGrid<Dim>& grid, const VectorView<Dim, Space>& x, std::size_t n) {
     grid_ = grid;
     n_ = n;
@@ -38,9 +40,13 @@ class CellList {
   int cell_count() const { return grid_.total; }
   // cell of each particle (in the order the particles had at build time)
   auto cell_index() const { return Kokkos::subview(cell_of_, std::pair<std::size_t, std::size_t>(0, n_)); }
-  auto counts() const { return Kokkos::subview(counts_, std::pair<std::size_t, std::size_t>(0, grid_.total)); }
+  auto counts() const {
+    return Kokkos::subview(counts_, std::pair<std::size_t, std::size_t>(0, grid_.total));
+  }
   // offsets(c) .. offsets(c+1) are cell c's slots; offsets(cell_count()) == size()
-  auto offsets() const { return Kokkos::subview(offsets_, std::pair<std::size_t, std::size_t>(0, grid_.total + 1)); }
+  auto offsets() const {
+    return Kokkos::subview(offsets_, std::pair<std::size_t, std::size_t>(0, grid_.total + 1));
+  }
   // slot k -> index of the particle in it (build-time order)
   auto permutation() const { return Kokkos::subview(perm_, std::pair<std::size_t, std::size_t>(0, n_)); }
 
@@ -78,40 +84,49 @@ class CellList {
     auto offsets = offsets_;
     auto cursor = cursor_;
     auto perm = perm_;
-    Kokkos::parallel_for("ksph::cells::zero", Kokkos::RangePolicy<Space>(0, nc), KOKKOS_LAMBDA(int c) {
-      counts(c) = 0;
-      cursor(c) = 0;
-    });
-    Kokkos::parallel_for("ksph::cells::count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-      int c[Dim];
-      for (int d = 0; d < Dim; ++d) c[d] = g.coord(x(i, d), d);
-      const int idx = g.linear(c);
-      cell_of(i) = idx;
-      Kokkos::atomic_increment(&counts(idx));
-    });
-    Kokkos::parallel_scan("ksph::cells::offset_scan", Kokkos::RangePolicy<Space>(0, nc + 1),
-                          KOKKOS_LAMBDA(int c, int& sum, bool final) {
-                            const int cnt = c < nc ? counts(c) : 0;
-                            if (final) offsets(c) = sum;
-                            sum += cnt;
-                          });
-    Kokkos::parallel_for("ksph::cells::scatter", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-      const int c = cell_of(i);
-      perm(offsets(c) + Kokkos::atomic_fetch_add(&cursor(c), 1)) = i;
-    });
+    Kokkos::parallel_for(
+        "ksph::cells::zero", Kokkos::RangePolicy<Space>(0, nc), KOKKOS_LAMBDA(int c) {
+          counts(c) = 0;
+          cursor(c) = 0;
+        });
+    Kokkos::parallel_for(
+        "ksph::cells::count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+          int c[Dim];
+          for (int d = 0; d < Dim; ++d) {
+            // the upper face of a periodic axis is its lower face
+            if (g.periodic[d] && x(i, d) >= g.lo[d] + g.extent[d]) x(i, d) = g.lo[d];
+            c[d] = g.coord(x(i, d), d);
+          }
+          const int idx = g.linear(c);
+          cell_of(i) = idx;
+          Kokkos::atomic_increment(&counts(idx));
+        });
+    Kokkos::parallel_scan(
+        "ksph::cells::offset_scan", Kokkos::RangePolicy<Space>(0, nc + 1),
+        KOKKOS_LAMBDA(int c, int& sum, bool final) {
+          const int cnt = c < nc ? counts(c) : 0;
+          if (final) offsets(c) = sum;
+          sum += cnt;
+        });
+    Kokkos::parallel_for(
+        "ksph::cells::scatter", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+          const int c = cell_of(i);
+          perm(offsets(c) + Kokkos::atomic_fetch_add(&cursor(c), 1)) = i;
+        });
     // Insertion sort per cell (cells hold tens of particles): deterministic order.
-    Kokkos::parallel_for("ksph::cells::sort", Kokkos::RangePolicy<Space>(0, nc), KOKKOS_LAMBDA(int c) {
-      const int b = offsets(c), e = offsets(c + 1);
-      for (int k = b + 1; k < e; ++k) {
-        const int v = perm(k);
-        int m = k - 1;
-        while (m >= b && perm(m) > v) {
-          perm(m + 1) = perm(m);
-          --m;
-        }
-        perm(m + 1) = v;
-      }
-    });
+    Kokkos::parallel_for(
+        "ksph::cells::sort", Kokkos::RangePolicy<Space>(0, nc), KOKKOS_LAMBDA(int c) {
+          const int b = offsets(c), e = offsets(c + 1);
+          for (int k = b + 1; k < e; ++k) {
+            const int v = perm(k);
+            int m = k - 1;
+            while (m >= b && perm(m) > v) {
+              perm(m + 1) = perm(m);
+              --m;
+            }
+            perm(m + 1) = v;
+          }
+        });
   }
 
  private:
