@@ -21,11 +21,11 @@ constexpr int D = 3;
 using Space = Kokkos::DefaultExecutionSpace;
 using K = ksph::CubicSpline<D>;
 
-struct DensitySum {
+struct DensitySum : ksph::AllParticles {
   using value_type = double;
   double h, inv_h, support2;
   ksph::ScalarView<Space> m, rho;
-  KOKKOS_INLINE_FUNCTION void interact(int, int j, const double (&)[D], double r2, double& acc) const {
+  KOKKOS_INLINE_FUNCTION void interact(int, int j, const double (&)[D], double r2, int, double& acc) const {
     if (r2 < support2) acc += m(j) * K::w(ksph::math::sqrt(r2) * inv_h, inv_h);
   }
   KOKKOS_INLINE_FUNCTION void finish(int i, const double& acc) const { rho(i) = acc; }
@@ -70,18 +70,20 @@ void run_case(int n, bool reorder, int reps) {
     Kokkos::fence();
     t_build = std::min(t_build, seconds_since(t0));
     t0 = std::chrono::steady_clock::now();
-    ksph::for_each_neighbor("bench::density", cells, ps.position(),
-                            DensitySum{h, 1.0 / h, support * support, ps.mass(), ps.scalar(ksph::Scalar::Density)});
+    ksph::for_each_neighbor(
+        "bench::density", cells, ps.position(),
+        DensitySum{{}, h, 1.0 / h, support * support, ps.mass(), ps.scalar(ksph::Scalar::Density)});
     Kokkos::fence();
     t_sum = std::min(t_sum, seconds_since(t0));
   }
   // mean density check: a uniform random box has <rho> ~ 1
   double mean_rho = 0;
   auto rho = ps.scalar(ksph::Scalar::Density);
-  Kokkos::parallel_reduce("bench::mean", Kokkos::RangePolicy<Space>(0, n),
-                          KOKKOS_LAMBDA(int i, double& s) { s += rho(i); }, mean_rho);
-  std::printf("%d,%d,%s,%.6f,%.6f,%.4e,%.4e,%.4f\n", Space().concurrency(), n, reorder ? "yes" : "no", t_build,
-              t_sum, n / t_build, n / t_sum, mean_rho / n);
+  Kokkos::parallel_reduce(
+      "bench::mean", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i, double& s) { s += rho(i); },
+      mean_rho);
+  std::printf("%d,%d,%s,%.6f,%.6f,%.4e,%.4e,%.4f\n", Space().concurrency(), n, reorder ? "yes" : "no",
+              t_build, t_sum, n / t_build, n / t_sum, mean_rho / n);
   std::fflush(stdout);
 }
 }  // namespace

@@ -13,11 +13,11 @@ namespace {
 constexpr int D = 3;
 using Space = Kokkos::DefaultExecutionSpace;
 
-struct KernelSum {
+struct KernelSum : ksph::AllParticles {
   using value_type = double;
   double h2;
   ksph::ScalarView<Space> m, out;
-  KOKKOS_INLINE_FUNCTION void interact(int, int j, const double (&)[D], double r2, double& acc) const {
+  KOKKOS_INLINE_FUNCTION void interact(int, int j, const double (&)[D], double r2, int, double& acc) const {
     const double q2 = r2 / h2;
     if (q2 < 1.0) acc += m(j) * (1.0 - q2) * (1.0 - q2) * (1.0 + 0.3 * ksph::math::sqrt(q2));
   }
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   ps.reorder(cells.permutation());
   cells.mark_reordered();
   ksph::for_each_neighbor("digest::sum", cells, ps.position(),
-                          KernelSum{h * h, ps.mass(), ps.scalar(ksph::Scalar::Density)});
+                          KernelSum{{}, h * h, ps.mass(), ps.scalar(ksph::Scalar::Density)});
   auto rho = Kokkos::create_mirror_view(ps.scalar(ksph::Scalar::Density));
   Kokkos::deep_copy(rho, ps.scalar(ksph::Scalar::Density));
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a over the bytes, in cell order

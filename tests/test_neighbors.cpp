@@ -10,24 +10,44 @@
 namespace ksph::test {
 namespace {
 
+struct Neighbor {
+  ParticleId id;
+  int mirror;
+  double dist;
+  bool operator<(const Neighbor& o) const {
+    return std::tie(id, mirror, dist) < std::tie(o.id, o.mirror, o.dist);
+  }
+};
 template <int Dim>
-using NeighborMap = std::map<ParticleId, std::vector<std::pair<ParticleId, double>>>;
+using NeighborMap = std::map<ParticleId, std::vector<Neighbor>>;
 
-// Brute force on the host, with the minimum image on periodic axes.
+// Brute force on the host: the minimum image on periodic axes, and on wall axes
+// the particle itself plus its reflections in the lower and upper wall.
 template <int Dim>
 NeighborMap<Dim> brute_force(const Points<Dim>& p, const Box<Dim>& box, double radius) {
   NeighborMap<Dim> out;
+  int images = 1;
+  for (int d = 0; d < Dim; ++d) images *= (box.wall[d] && !box.periodic[d]) ? 3 : 1;
   for (std::size_t i = 0; i < p.size(); ++i) {
     auto& list = out[1000 + 7 * i];
     for (std::size_t j = 0; j < p.size(); ++j) {
-      if (i == j) continue;
-      double r2 = 0;
-      for (int d = 0; d < Dim; ++d) {
-        double dx = p[i][d] - p[j][d];
-        if (box.periodic[d]) dx -= box.extent[d] * std::round(dx / box.extent[d]);
-        r2 += dx * dx;
+      for (int im = 0; im < images; ++im) {
+        int mirror = 0, code = im;
+        double r2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+          double xj = p[j][d];
+          if (box.wall[d] && !box.periodic[d]) {
+            const int which = code % 3;  // 0 itself, 1 lower wall, 2 upper wall
+            code /= 3;
+            if (which == 1) xj = 2 * box.lo[d] - xj, mirror |= 1 << d;
+            if (which == 2) xj = 2 * (box.lo[d] + box.extent[d]) - xj, mirror |= 1 << d;
+          }
+          double dx = p[i][d] - xj;
+          if (box.periodic[d]) dx -= box.extent[d] * std::round(dx / box.extent[d]);
+          r2 += dx * dx;
+        }
+        if ((i != j || mirror) && r2 < radius * radius) list.push_back({1000 + 7 * j, mirror, std::sqrt(r2)});
       }
-      if (r2 < radius * radius) list.emplace_back(1000 + 7 * j, std::sqrt(r2));
     }
     std::sort(list.begin(), list.end());
   }
@@ -45,7 +65,8 @@ NeighborMap<Dim> cell_search(ParticleSet<Dim, Space>& ps, const Box<Dim>& box, d
   }
   const int n = static_cast<int>(ps.size());
   IndexView<Space> count("count", n), start("start", n + 1);
-  for_each_neighbor("test::count", cells, ps.position(), CountNeighbors<Dim, Space>{radius * radius, count});
+  for_each_neighbor("test::count", cells, ps.position(),
+                    CountNeighbors<Dim, Space>{{}, radius * radius, count});
   int total = 0;
   Kokkos::parallel_scan(
       Kokkos::RangePolicy<Space>(0, n + 1),
@@ -55,17 +76,20 @@ NeighborMap<Dim> cell_search(ParticleSet<Dim, Space>& ps, const Box<Dim>& box, d
       },
       total);
   IdView<Space> nbr_id("nbr_id", total);
+  IndexView<Space> nbr_mirror("nbr_mirror", total);
   ScalarView<Space> nbr_dist("nbr_dist", total);
-  for_each_neighbor("test::list", cells, ps.position(),
-                    ListNeighbors<Dim, Space>{radius * radius, start, ps.ids(), nbr_id, nbr_dist});
+  for_each_neighbor(
+      "test::list", cells, ps.position(),
+      ListNeighbors<Dim, Space>{{}, radius * radius, start, ps.ids(), nbr_id, nbr_mirror, nbr_dist});
   auto h_start = to_host(start);
   auto h_ids = to_host(ps.ids());
   auto h_nid = to_host(nbr_id);
   auto h_nd = to_host(nbr_dist);
+  auto h_nm = to_host(nbr_mirror);
   NeighborMap<Dim> out;
   for (int i = 0; i < n; ++i) {
     auto& list = out[h_ids(i)];
-    for (int k = h_start(i); k < h_start(i + 1); ++k) list.emplace_back(h_nid(k), h_nd(k));
+    for (int k = h_start(i); k < h_start(i + 1); ++k) list.push_back({h_nid(k), h_nm(k), h_nd(k)});
     std::sort(list.begin(), list.end());
   }
   return out;
@@ -83,8 +107,9 @@ std::size_t expect_same(const NeighborMap<Dim>& got, const NeighborMap<Dim>& wan
     EXPECT_EQ(it->second.size(), list.size()) << "neighbour count of id " << id;
     if (it->second.size() != list.size()) return 0;
     for (std::size_t k = 0; k < list.size(); ++k) {
-      EXPECT_EQ(it->second[k].first, list[k].first) << "id " << id;
-      EXPECT_NEAR(it->second[k].second, list[k].second, 1e-12) << "id " << id;
+      EXPECT_EQ(it->second[k].id, list[k].id) << "id " << id;
+      EXPECT_EQ(it->second[k].mirror, list[k].mirror) << "id " << id;
+      EXPECT_NEAR(it->second[k].dist, list[k].dist, 1e-12) << "id " << id;
     }
     pairs += list.size();
   }
@@ -113,11 +138,14 @@ std::array<double, Dim> hi_of(const Box<Dim>& b) {
 TYPED_TEST(NeighborSearch, RandomMatchesBruteForce) {
   constexpr int D = TypeParam::dim;
   using S = typename TypeParam::space;
-  const std::size_t n = D == 1 ? 400 : (D == 2 ? 900 : 1000);
-  for (int pattern = 0; pattern < (1 << D); ++pattern) {
-    std::array<bool, D> periodic;
-    for (int d = 0; d < D; ++d) periodic[d] = (pattern >> d) & 1;
-    const Box<D> box = unit_box<D>(periodic);
+  const std::size_t n = D == 1 ? 400 : (D == 2 ? 700 : 700);
+  int patterns = 1;
+  for (int d = 0; d < D; ++d) patterns *= 3;
+  for (int pattern = 0; pattern < patterns; ++pattern) {  // per axis: open, periodic, wall
+    std::array<bool, D> periodic, wall;
+    for (int d = 0, c = pattern; d < D; ++d, c /= 3) periodic[d] = c % 3 == 1, wall[d] = c % 3 == 2;
+    Box<D> box = unit_box<D>(periodic);
+    box.wall = wall;
     const auto pts = random_points<D>(n, box.lo, hi_of(box), 17 + pattern);
     for (double radius : {0.03, 0.11, 0.29, 0.45}) {
       for (bool reorder : {false, true}) {
@@ -146,9 +174,10 @@ TYPED_TEST(NeighborSearch, LatticeMatchesBruteForce) {
     for (int d = 0; d < D; ++d) c[d] = r % side, r /= side, p[d] = (c[d] + 0.5) * dx;
     pts.push_back(p);
   }
-  for (bool periodic : {false, true}) {
+  for (int kind : {0, 1, 2}) {  // open, periodic, walls
     Box<D> box;
-    for (int d = 0; d < D; ++d) box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = periodic;
+    for (int d = 0; d < D; ++d)
+      box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = kind == 1, box.wall[d] = kind == 2;
     for (double radius : {1.5 * dx, 2.5 * dx}) {
       auto ps = make_particles<D, S>(pts);
       EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, true), brute_force<D>(pts, box, radius)),
@@ -198,12 +227,21 @@ TYPED_TEST(NeighborSearch, EdgeCases) {
       expect_same<D>(cell_search(ps, per, radius, true), brute_force<D>(pts, per, radius));
     }
   }
-  {  // radius larger than the whole box on walled axes: everybody is a neighbour
+  {  // radius larger than the whole box on open axes: everybody is a neighbour
     auto pts = random_points<D>(80, wall.lo, hi_of(wall), 8);
     auto ps = make_particles<D, S>(pts);
     const auto got = cell_search(ps, wall, 10.0, true);
     for (const auto& [id, list] : got) EXPECT_EQ(list.size(), pts.size() - 1);
     expect_same<D>(got, brute_force<D>(pts, wall, 10.0));
+  }
+  {  // walls on every axis, one cell wide: both mirror ghosts of each particle
+    Box<D> walled = wall;
+    walled.wall.fill(true);
+    auto pts = random_points<D>(40, wall.lo, hi_of(wall), 9);
+    for (double radius : {0.2, 3.0}) {
+      auto ps = make_particles<D, S>(pts);
+      expect_same<D>(cell_search(ps, walled, radius, true), brute_force<D>(pts, walled, radius));
+    }
   }
 }
 

@@ -12,6 +12,10 @@ struct Box {
   std::array<double, Dim> lo{};
   std::array<double, Dim> extent{};
   std::array<bool, Dim> periodic{};
+  // Reflecting walls on the faces of non-periodic axes: the neighbour loop adds
+  // mirror ghosts, the drift reflects particles that cross. Without a wall a
+  // non-periodic face is open (no ghosts).
+  std::array<bool, Dim> wall{};
 
   double hi(int d) const { return lo[d] + extent[d]; }
   double volume() const {

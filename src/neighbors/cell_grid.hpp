@@ -18,8 +18,9 @@ struct CellGrid {
   double inv_cell[Dim];  // cells per unit length
   int n[Dim];            // cells per axis
   bool periodic[Dim];
-  int total;      // number of cells
-  double radius;  // the search radius the grid was made for
+  bool wall[Dim];  // reflecting walls on a non-periodic axis
+  int total;       // number of cells
+  double radius;   // the search radius the grid was made for
 
   // Cell coordinate along axis d of a point inside the box (periodic axes:
   // inside [lo, hi), which CellList::build ensures). Clamped, so round-off at
@@ -76,6 +77,7 @@ CellGrid<Dim> make_cell_grid(const Box<Dim>& box, double radius, std::size_t n_p
     g.extent[d] = box.extent[d];
     g.inv_extent[d] = 1.0 / box.extent[d];
     g.periodic[d] = box.periodic[d];
+    g.wall[d] = box.wall[d] && !box.periodic[d];
     g.n[d] = std::max(1, static_cast<int>(std::floor(box.extent[d] / width)));
     g.inv_cell[d] = g.n[d] / box.extent[d];
     g.total *= g.n[d];

@@ -25,7 +25,9 @@ struct KernelBase {
     return p;
   }
   // W(r, h) given q = r/h and 1/h
-  KOKKOS_INLINE_FUNCTION static double w(double q, double inv_h) { return Shape::sigma * hpow(inv_h) * Shape::f(q); }
+  KOKKOS_INLINE_FUNCTION static double w(double q, double inv_h) {
+    return Shape::sigma * hpow(inv_h) * Shape::f(q);
+  }
   // dW/dr
   KOKKOS_INLINE_FUNCTION static double dw(double q, double inv_h) {
     return Shape::sigma * hpow(inv_h) * inv_h * Shape::df(q);
@@ -60,7 +62,8 @@ struct QuinticSpline : KernelBase<QuinticSpline<Dim>, Dim> {
   static constexpr const char* name = "quintic";
   static constexpr double radius = 3.0;
   static constexpr double sigma =
-      Dim == 1 ? 1.0 / 120.0 : (Dim == 2 ? 7.0 / (478.0 * kernel_detail::kPi) : 1.0 / (120.0 * kernel_detail::kPi));
+      Dim == 1 ? 1.0 / 120.0
+               : (Dim == 2 ? 7.0 / (478.0 * kernel_detail::kPi) : 1.0 / (120.0 * kernel_detail::kPi));
   KOKKOS_INLINE_FUNCTION static double f(double q) {
     using namespace kernel_detail;
     return pow5(pos(3.0 - q)) - 6.0 * pow5(pos(2.0 - q)) + 15.0 * pow5(pos(1.0 - q));
@@ -77,20 +80,24 @@ struct WendlandC2 : KernelBase<WendlandC2<Dim>, Dim> {
   static constexpr const char* name = "wendland_c2";
   static constexpr double radius = 2.0;
   // Dehnen & Aly's norm for support H = 2h, divided by 2^Dim
-  static constexpr double sigma = Dim == 1 ? (5.0 / 4.0) / 2.0
-                                           : (Dim == 2 ? (7.0 / kernel_detail::kPi) / 4.0
-                                                       : (21.0 / (2.0 * kernel_detail::kPi)) / 8.0);
+  static constexpr double sigma =
+      Dim == 1 ? (5.0 / 4.0) / 2.0
+               : (Dim == 2 ? (7.0 / kernel_detail::kPi) / 4.0 : (21.0 / (2.0 * kernel_detail::kPi)) / 8.0);
   KOKKOS_INLINE_FUNCTION static double f(double q) {
     using namespace kernel_detail;
     const double x = 0.5 * q, a = pos(1.0 - x);
-    if constexpr (Dim == 1) return pow3(a) * (1.0 + 3.0 * x);
-    else return pow4(a) * (1.0 + 4.0 * x);
+    if constexpr (Dim == 1)
+      return pow3(a) * (1.0 + 3.0 * x);
+    else
+      return pow4(a) * (1.0 + 4.0 * x);
   }
   KOKKOS_INLINE_FUNCTION static double df(double q) {  // d f / d q
     using namespace kernel_detail;
     const double x = 0.5 * q, a = pos(1.0 - x);
-    if constexpr (Dim == 1) return 0.5 * (-12.0 * x * a * a);
-    else return 0.5 * (-20.0 * x * pow3(a));
+    if constexpr (Dim == 1)
+      return 0.5 * (-12.0 * x * a * a);
+    else
+      return 0.5 * (-20.0 * x * pow3(a));
   }
 };
 
@@ -99,20 +106,24 @@ template <int Dim>
 struct WendlandC4 : KernelBase<WendlandC4<Dim>, Dim> {
   static constexpr const char* name = "wendland_c4";
   static constexpr double radius = 2.0;
-  static constexpr double sigma = Dim == 1 ? (3.0 / 2.0) / 2.0
-                                           : (Dim == 2 ? (9.0 / kernel_detail::kPi) / 4.0
-                                                       : (495.0 / (32.0 * kernel_detail::kPi)) / 8.0);
+  static constexpr double sigma =
+      Dim == 1 ? (3.0 / 2.0) / 2.0
+               : (Dim == 2 ? (9.0 / kernel_detail::kPi) / 4.0 : (495.0 / (32.0 * kernel_detail::kPi)) / 8.0);
   KOKKOS_INLINE_FUNCTION static double f(double q) {
     using namespace kernel_detail;
     const double x = 0.5 * q, a = pos(1.0 - x);
-    if constexpr (Dim == 1) return pow5(a) * (1.0 + 5.0 * x + 8.0 * x * x);
-    else return pow3(a) * pow3(a) * (1.0 + 6.0 * x + 35.0 / 3.0 * x * x);
+    if constexpr (Dim == 1)
+      return pow5(a) * (1.0 + 5.0 * x + 8.0 * x * x);
+    else
+      return pow3(a) * pow3(a) * (1.0 + 6.0 * x + 35.0 / 3.0 * x * x);
   }
   KOKKOS_INLINE_FUNCTION static double df(double q) {
     using namespace kernel_detail;
     const double x = 0.5 * q, a = pos(1.0 - x);
-    if constexpr (Dim == 1) return 0.5 * (-14.0 * x * (1.0 + 4.0 * x) * pow4(a));
-    else return 0.5 * (-56.0 / 3.0 * x * (1.0 + 5.0 * x) * pow5(a));
+    if constexpr (Dim == 1)
+      return 0.5 * (-14.0 * x * (1.0 + 4.0 * x) * pow4(a));
+    else
+      return 0.5 * (-56.0 / 3.0 * x * (1.0 + 5.0 * x) * pow5(a));
   }
 };
 
