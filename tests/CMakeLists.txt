@@ -20,3 +20,7 @@ if(_ksph_has_openmp)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_digests.cmake)
   set_tests_properties(neighbor_sum_bitwise_1_vs_2_threads PROPERTIES LABELS "fast")
 endif()
+
+ksph_test(test_kernels)
+ksph_test(test_riemann)
+ksph_test(test_density)

@@ -34,6 +34,17 @@ struct Box {
   }
 };
 
+// The box as kernels capture it (plain arrays, trivially copyable).
+template <int Dim>
+struct DeviceBox {
+  double lo[Dim], extent[Dim];
+  bool periodic[Dim];
+
+  explicit DeviceBox(const Box<Dim>& b) {
+    for (int d = 0; d < Dim; ++d) lo[d] = b.lo[d], extent[d] = b.extent[d], periodic[d] = b.periodic[d];
+  }
+};
+
 template <int Dim>
 Box<Dim> make_box(std::array<double, Dim> lo, std::array<double, Dim> hi, std::array<bool, Dim> periodic) {
   Box<Dim> b;

@@ -1,0 +1,34 @@
+#pragma once
+// Named method presets.
+#include "physics/options.hpp"
+
+namespace ksph {
+
+// The seed report's method: cubic spline, one fixed h for every particle,
+// density-entropy formulation, Monaghan & Gingold (1983) viscosity with
+// alpha = 1, beta = 2, no switches, no conductivity. dt > 0 fixes the step.
+inline PhysicsOptions seed_method(double h, double gamma, double dt = 0.0) {
+  PhysicsOptions o;
+  o.kernel = KernelType::Cubic;
+  o.smoothing = SmoothingMode::Fixed;
+  o.h_fixed = h;
+  o.formulation = Formulation::Entropy;
+  o.gamma = gamma;
+  o.viscosity = Viscosity::Classic;
+  o.alpha = 1.0;
+  o.beta = 2.0;
+  o.viscosity_switch = ViscositySwitch::None;
+  o.conductivity = false;
+  o.fixed_dt = dt;
+  return o;
+}
+
+// ksph's default: adaptive h with grad-h terms, density-energy formulation,
+// signal-velocity viscosity with a Morris & Monaghan switch, Price (2008) conductivity.
+inline PhysicsOptions default_method(double gamma) {
+  PhysicsOptions o;
+  o.gamma = gamma;
+  return o;
+}
+
+}  // namespace ksph
