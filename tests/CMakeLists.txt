@@ -11,16 +11,22 @@ endfunction()
 ksph_test(test_neighbors)
 ksph_test(test_cell_list)
 
-add_executable(neighbor_sum_digest neighbor_sum_digest.cpp)
-target_link_libraries(neighbor_sum_digest PRIVATE ksph_core)
+# Bitwise reproducibility: the same digest with 1 and 2 OpenMP threads.
 kokkos_check(DEVICES OPENMP RETURN_VALUE _ksph_has_openmp)
-if(_ksph_has_openmp)
-  add_test(NAME neighbor_sum_bitwise_1_vs_2_threads
-           COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:neighbor_sum_digest>
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_digests.cmake)
-  set_tests_properties(neighbor_sum_bitwise_1_vs_2_threads PROPERTIES LABELS "fast")
-endif()
+foreach(prog neighbor_sum_digest hydro_digest)
+  add_executable(${prog} ${prog}.cpp)
+  target_link_libraries(${prog} PRIVATE ksph_core)
+  if(_ksph_has_openmp)
+    add_test(NAME ${prog}_bitwise_1_vs_2_threads
+             COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:${prog}>
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_digests.cmake)
+    set_tests_properties(${prog}_bitwise_1_vs_2_threads PROPERTIES LABELS "fast" ENVIRONMENT "OMP_PROC_BIND=false")
+  endif()
+endforeach()
 
 ksph_test(test_kernels)
 ksph_test(test_riemann)
 ksph_test(test_density)
+ksph_test(test_shock_tube)
+ksph_test(test_conservation)
+ksph_test(test_iad)

@@ -40,8 +40,8 @@ void check_lattice_density() {
     PhysicsOptions o;
     o.kernel = c.kernel;
     o.eta = c.eta;
-    const auto ic = make_uniform_box<Dim>(periodic_unit_box<Dim>(), resolution<Dim>(), 2.5, 1.0, Placement::Lattice,
-                                          0.0, 1, c.eta);
+    const auto ic = make_uniform_box<Dim>(periodic_unit_box<Dim>(), resolution<Dim>(), 2.5, 1.0,
+                                          Placement::Lattice, 0.0, 1, c.eta);
     with_kernel<Dim>(c.kernel, [&](auto tag) {
       using K = typename decltype(tag)::type;
       Simulation<Dim, K> sim(ic, o);
@@ -62,7 +62,8 @@ TEST(Density, WendlandBiasFallsWithNeighbourNumber) {
     PhysicsOptions o;
     o.kernel = KernelType::WendlandC2;
     o.eta = eta;
-    const auto ic = make_uniform_box<2>(periodic_unit_box<2>(), 40, 1.0, 1.0, Placement::Lattice, 0.0, 1, eta);
+    const auto ic =
+        make_uniform_box<2>(periodic_unit_box<2>(), 40, 1.0, 1.0, Placement::Lattice, 0.0, 1, eta);
     Simulation<2, WendlandC2<2>> sim(ic, o);
     const double err = std::fabs(host_scalar(sim.particles(), Scalar::Density)[0] - 1.0);
     EXPECT_GT(err, 0.0);
@@ -78,8 +79,9 @@ TEST(Density, LatticeGivesMassTimesNumberDensity3D) { check_lattice_density<3>()
 template <int Dim>
 void check_adaptive_h(Placement placement) {
   PhysicsOptions o;  // adaptive h, Wendland C4
-  const auto ic = make_uniform_box<Dim>(periodic_unit_box<Dim>(), resolution<Dim>(), 1.0, 1.0, placement, 0.4, 7,
-                                        0.7 * o.eta);  // a poor initial guess on purpose
+  const auto ic =
+      make_uniform_box<Dim>(periodic_unit_box<Dim>(), resolution<Dim>(), 1.0, 1.0, placement, 0.4, 7,
+                            0.7 * o.eta);  // a poor initial guess on purpose
   Simulation<Dim, WendlandC4<Dim>> sim(ic, o);
   const auto& rep = sim.last_density_report();
   EXPECT_EQ(rep.unconverged, 0);

@@ -23,15 +23,16 @@ double radial_integral(G g, double rmax, int n = 200000) {
 
 template <class K>
 class KernelTest : public ::testing::Test {};
-using Kernels = ::testing::Types<CubicSpline<1>, CubicSpline<2>, CubicSpline<3>, QuinticSpline<1>, QuinticSpline<2>,
-                                 QuinticSpline<3>, WendlandC2<1>, WendlandC2<2>, WendlandC2<3>, WendlandC4<1>,
-                                 WendlandC4<2>, WendlandC4<3>>;
+using Kernels = ::testing::Types<CubicSpline<1>, CubicSpline<2>, CubicSpline<3>, QuinticSpline<1>,
+                                 QuinticSpline<2>, QuinticSpline<3>, WendlandC2<1>, WendlandC2<2>,
+                                 WendlandC2<3>, WendlandC4<1>, WendlandC4<2>, WendlandC4<3>>;
 TYPED_TEST_SUITE(KernelTest, Kernels);
 
 TYPED_TEST(KernelTest, IntegratesToOne) {
   using K = TypeParam;
   for (double h : {0.3, 1.0, 2.5}) {
-    const double integral = radial_integral<K::dim>([&](double r) { return K::w(r / h, 1.0 / h); }, K::radius * h);
+    const double integral =
+        radial_integral<K::dim>([&](double r) { return K::w(r / h, 1.0 / h); }, K::radius * h);
     EXPECT_NEAR(integral, 1.0, 1e-8) << "h = " << h;
   }
 }
@@ -84,7 +85,8 @@ TYPED_TEST(KernelTest, DerivativesMatchFiniteDifferences) {
     const double fd = (K::w(q + eps, 1.0) - K::w(q - eps, 1.0)) / (2 * eps);
     EXPECT_NEAR(K::dw(q, 1.0), fd, 1e-6) << "dW/dr at q = " << q;
     const double r = 0.8 * q, h = 0.8;
-    const double fd_h = (K::w(r / (h + eps), 1.0 / (h + eps)) - K::w(r / (h - eps), 1.0 / (h - eps))) / (2 * eps);
+    const double fd_h =
+        (K::w(r / (h + eps), 1.0 / (h + eps)) - K::w(r / (h - eps), 1.0 / (h - eps))) / (2 * eps);
     EXPECT_NEAR(K::dw_dh(r / h, 1.0 / h), fd_h, 1e-5) << "dW/dh at q = " << q;
   }
 }

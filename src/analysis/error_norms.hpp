@@ -15,7 +15,7 @@ namespace ksph {
 
 struct L1Errors {
   std::size_t count = 0;
-  double rho = 0, v = 0, P = 0;             // mean absolute errors
+  double rho = 0, v = 0, P = 0;              // mean absolute errors
   double rho_rel = 0, v_rel = 0, P_rel = 0;  // normalised by max |exact|
 };
 

@@ -92,9 +92,9 @@ class ExactRiemann {
   void solve_star() {
     // two-rarefaction guess (Toro eq. 4.46), always positive
     const double z = (g_ - 1.0) / (2.0 * g_);
-    double p = std::pow((cL_ + cR_ - 0.5 * (g_ - 1.0) * (R_.v - L_.v)) /
-                            (cL_ / std::pow(L_.P, z) + cR_ / std::pow(R_.P, z)),
-                        1.0 / z);
+    double p = std::pow(
+        (cL_ + cR_ - 0.5 * (g_ - 1.0) * (R_.v - L_.v)) / (cL_ / std::pow(L_.P, z) + cR_ / std::pow(R_.P, z)),
+        1.0 / z);
     for (int it = 0; it < 100; ++it) {
       double fL, dfL, fR, dfR;
       pressure_function(L_, cL_, p, fL, dfL);

@@ -22,8 +22,8 @@ struct ShockTubeResult {
 
 // L1 over the particles with lo <= x <= hi (the tube's x coordinate).
 template <int Dim>
-ShockTubeResult run_shock_tube(const ShockTubeSetup& setup, const PhysicsOptions& opt, double t_end, double lo,
-                               double hi) {
+ShockTubeResult run_shock_tube(const ShockTubeSetup& setup, const PhysicsOptions& opt, double t_end,
+                               double lo, double hi) {
   return with_kernel<Dim>(opt.kernel, [&](auto tag) {
     using K = typename decltype(tag)::type;
     const auto ic = make_shock_tube<Dim>(setup);
@@ -39,9 +39,10 @@ ShockTubeResult run_shock_tube(const ShockTubeSetup& setup, const PhysicsOptions
     r.h_unconverged = sim.last_density_report().unconverged;
     const auto& ps = sim.particles();
     const ExactRiemann exact(setup.left, setup.right, opt.gamma, setup.x0);
-    r.l1 = l1_errors(host_component(ps, Vector::Position, 0), host_scalar(ps, Scalar::Density),
-                     host_component(ps, Vector::Velocity, 0), host_scalar(ps, Scalar::Pressure),
-                     [&](double x) { return exact.sample(x, t_end); }, lo, hi);
+    r.l1 = l1_errors(
+        host_component(ps, Vector::Position, 0), host_scalar(ps, Scalar::Density),
+        host_component(ps, Vector::Velocity, 0), host_scalar(ps, Scalar::Pressure),
+        [&](double x) { return exact.sample(x, t_end); }, lo, hi);
     return r;
   });
 }

@@ -22,7 +22,7 @@ template <int Dim, class Space, class K>
 struct DensityPair {
   using value_type = DensityAcc<Dim>;
   FluidViews<Dim, Space> f;
-  IndexView<Space> state;     // 1: iterating, 0: converged, 2: pinned at h_cap
+  IndexView<Space> state;      // 1: iterating, 0: converged, 2: pinned at h_cap
   ScalarView<Space> hlo, hhi;  // Newton bracket; hhi <= 0 means unbounded
   double eta_d;                // eta^Dim
   double h_cap;                // largest h the current cell grid can serve
@@ -90,8 +90,10 @@ struct DensityPair {
     const double fun = acc.rho - rho_h;
     const double dfun = acc.drho_dh + Dim * rho_h / h;
     // f(h) < 0 means h is too small.
-    if (fun < 0.0) hlo(i) = h;
-    else hhi(i) = h;
+    if (fun < 0.0)
+      hlo(i) = h;
+    else
+      hhi(i) = h;
     double h_new = h - fun / dfun;
     const double lo = hlo(i), up = hhi(i);
     const bool in_bracket = dfun > 0.0 && h_new > lo && (up <= 0.0 || h_new < up) && math::is_finite(h_new);
@@ -133,21 +135,23 @@ class DensitySolver {
     }
     auto state = state_;
     auto hlo = hlo_, hhi = hhi_;
-    Kokkos::parallel_for("ksph::density::init", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-      state(i) = 1;
-      if (adaptive) hlo(i) = 0.0, hhi(i) = 0.0;
-    });
+    Kokkos::parallel_for(
+        "ksph::density::init", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+          state(i) = 1;
+          if (adaptive) hlo(i) = 0.0, hhi(i) = 0.0;
+        });
     double eta_d = 1.0;
     for (int d = 0; d < Dim; ++d) eta_d *= eta;
-    DensityPair<Dim, Space, K> pair{FluidViews<Dim, Space>::from(ps), state, hlo, hhi, eta_d,
-                                    cells.grid().radius / K::radius, tol, adaptive, need_div, need_curl};
+    DensityPair<Dim, Space, K> pair{FluidViews<Dim, Space>::from(ps), state, hlo,      hhi,      eta_d,
+                                    cells.grid().radius / K::radius,  tol,   adaptive, need_div, need_curl};
     DensityReport rep;
     for (int it = 0; it < (adaptive ? max_iter : 1); ++it) {
       for_each_neighbor("ksph::density", cells, ps.position(), pair);
       ++rep.iterations;
       int left = 0;
-      Kokkos::parallel_reduce("ksph::density::count", Kokkos::RangePolicy<Space>(0, n),
-                              KOKKOS_LAMBDA(int i, int& c) { c += state(i) == 1; }, left);
+      Kokkos::parallel_reduce(
+          "ksph::density::count", Kokkos::RangePolicy<Space>(0, n),
+          KOKKOS_LAMBDA(int i, int& c) { c += state(i) == 1; }, left);
       if (left == 0) break;
     }
     Kokkos::parallel_reduce(

@@ -15,16 +15,22 @@ struct Eos {
   // Specific internal energy from the thermal variable (u or A).
   KOKKOS_INLINE_FUNCTION double internal_energy(double rho, double thermal) const {
     switch (form) {
-      case Formulation::Energy: return thermal;
-      case Formulation::Entropy: return thermal * math::pow(rho, gamma - 1.0) / (gamma - 1.0);
-      default: return cs * cs;  // isothermal: u = c_s^2 per unit mass (P / rho)
+      case Formulation::Energy:
+        return thermal;
+      case Formulation::Entropy:
+        return thermal * math::pow(rho, gamma - 1.0) / (gamma - 1.0);
+      default:
+        return cs * cs;  // isothermal: u = c_s^2 per unit mass (P / rho)
     }
   }
   KOKKOS_INLINE_FUNCTION double pressure(double rho, double thermal) const {
     switch (form) {
-      case Formulation::Energy: return (gamma - 1.0) * rho * thermal;
-      case Formulation::Entropy: return thermal * math::pow(rho, gamma);
-      default: return cs * cs * rho;
+      case Formulation::Energy:
+        return (gamma - 1.0) * rho * thermal;
+      case Formulation::Entropy:
+        return thermal * math::pow(rho, gamma);
+      default:
+        return cs * cs * rho;
     }
   }
   KOKKOS_INLINE_FUNCTION double sound_speed(double rho, double P) const {
@@ -33,9 +39,12 @@ struct Eos {
   // The thermal variable (u or A) of a gas at density rho and pressure P.
   KOKKOS_INLINE_FUNCTION double thermal_from_pressure(double rho, double P) const {
     switch (form) {
-      case Formulation::Energy: return P / ((gamma - 1.0) * rho);
-      case Formulation::Entropy: return P / math::pow(rho, gamma);
-      default: return 0.0;
+      case Formulation::Energy:
+        return P / ((gamma - 1.0) * rho);
+      case Formulation::Entropy:
+        return P / math::pow(rho, gamma);
+      default:
+        return 0.0;
     }
   }
 
@@ -49,18 +58,20 @@ void update_thermodynamics(const ParticleSet<Dim, Space>& ps, const PhysicsOptio
   const Eos eos = Eos::from(opt);
   const bool alpha_switch = opt.has_alpha_field();
   const double amin = opt.alpha_min, amax = opt.alpha_max, decay = opt.switch_decay;
-  Kokkos::parallel_for("ksph::eos", Kokkos::RangePolicy<Space>(0, ps.size()), KOKKOS_LAMBDA(int i) {
-    const double rho = f.rho(i);
-    const double thermal = eos.form == Formulation::Energy ? f.u(i) : (eos.form == Formulation::Entropy ? f.A(i) : 0.0);
-    const double P = eos.pressure(rho, thermal);
-    f.P(i) = P;
-    f.c(i) = eos.sound_speed(rho, P);
-    if (alpha_switch) {
-      const double a = f.alpha(i);
-      const double source = (f.divv(i) < 0.0 ? -f.divv(i) : 0.0) * (amax - a);
-      f.alpha_rate(i) = source - (a - amin) * decay * f.c(i) / f.h(i);
-    }
-  });
+  Kokkos::parallel_for(
+      "ksph::eos", Kokkos::RangePolicy<Space>(0, ps.size()), KOKKOS_LAMBDA(int i) {
+        const double rho = f.rho(i);
+        const double thermal =
+            eos.form == Formulation::Energy ? f.u(i) : (eos.form == Formulation::Entropy ? f.A(i) : 0.0);
+        const double P = eos.pressure(rho, thermal);
+        f.P(i) = P;
+        f.c(i) = eos.sound_speed(rho, P);
+        if (alpha_switch) {
+          const double a = f.alpha(i);
+          const double source = (f.divv(i) < 0.0 ? -f.divv(i) : 0.0) * (amax - a);
+          f.alpha_rate(i) = source - (a - amin) * decay * f.c(i) / f.h(i);
+        }
+      });
 }
 
 }  // namespace ksph

@@ -45,8 +45,8 @@ struct ForcePair : AllParticles {
   // grad W for particle k's smoothing length: kernel gradient, or IAD (a mirror
   // ghost's matrix is its source's, reflected: entries (a, b) flip sign when
   // exactly one of the axes a, b is mirrored).
-  KOKKOS_INLINE_FUNCTION void gradient(int k, int mirror, const double (&dx)[Dim], double r, double Fk, double Wk,
-                                       double (&g)[Dim]) const {
+  KOKKOS_INLINE_FUNCTION void gradient(int k, int mirror, const double (&dx)[Dim], double r, double Fk,
+                                       double Wk, double (&g)[Dim]) const {
     if (s.iad && singular(k) == 0) {
       for (int a = 0; a < Dim; ++a) {
         double sum = 0.0;
@@ -107,7 +107,8 @@ struct ForcePair : AllParticles {
     }
     const double mj = f.m(j);
     const double pre_i = (Pi + qi) / (omi * rhoi * rhoi), pre_j = (Pj + qj) / (omj * rhoj * rhoj);
-    for (int d = 0; d < Dim; ++d) acc.a[d] -= mj * (pre_i * gi[d] + pre_j * gj[d] + 0.5 * Pi_classic * (gi[d] + gj[d]));
+    for (int d = 0; d < Dim; ++d)
+      acc.a[d] -= mj * (pre_i * gi[d] + pre_j * gj[d] + 0.5 * Pi_classic * (gi[d] + gj[d]));
     acc.du_adiabatic += mj * Pi / (omi * rhoi * rhoi) * vgi;
     acc.du_visc += mj * (qi / (omi * rhoi * rhoi) * vgi + 0.25 * Pi_classic * (vgi + vgj));
     if (s.conduction) {

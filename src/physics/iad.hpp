@@ -14,7 +14,7 @@
 namespace ksph {
 
 template <int Dim, class Space>
-using TensorView = Kokkos::View<double* [Dim * Dim], Kokkos::LayoutLeft, typename Space::memory_space>;
+using TensorView = Kokkos::View<double * [Dim * Dim], Kokkos::LayoutLeft, typename Space::memory_space>;
 
 template <int Dim>
 struct TauAcc {
@@ -37,8 +37,8 @@ KOKKOS_INLINE_FUNCTION bool invert_small(double (&a)[Dim * Dim], double (&inv)[D
   KokkosBatched::SerialLU<KokkosBatched::Algo::LU::Unblocked>::invoke(A);
   for (int r = 0; r < Dim; ++r)
     if (!(math::fabs(A(r, r)) > 1e-12)) return false;
-  KokkosBatched::SerialSolveLU<KokkosBatched::Trans::NoTranspose, KokkosBatched::Algo::SolveLU::Unblocked>::invoke(
-      A, B);
+  KokkosBatched::SerialSolveLU<KokkosBatched::Trans::NoTranspose,
+                               KokkosBatched::Algo::SolveLU::Unblocked>::invoke(A, B);
   for (int k = 0; k < Dim * Dim; ++k) inv[k] /= scale;
   return true;
 }
@@ -71,8 +71,8 @@ struct IadPair : AllParticles {
 // C_i for every particle; returns how many tau_i were singular (those
 // particles fall back to the kernel gradient).
 template <int Dim, class Space, class K>
-int compute_iad(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells, TensorView<Dim, Space>& C,
-                IndexView<Space>& singular) {
+int compute_iad(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells,
+                TensorView<Dim, Space>& C, IndexView<Space>& singular) {
   const std::size_t n = ps.size();
   if (C.extent(0) < n) {
     C = TensorView<Dim, Space>("ksph::iad::C", n);
@@ -82,8 +82,8 @@ int compute_iad(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& c
                     IadPair<Dim, Space, K>{{}, FluidViews<Dim, Space>::from(ps), C, singular});
   int bad = 0;
   auto s = singular;
-  Kokkos::parallel_reduce("ksph::iad::count", Kokkos::RangePolicy<Space>(0, n),
-                          KOKKOS_LAMBDA(int i, int& c) { c += s(i); }, bad);
+  Kokkos::parallel_reduce(
+      "ksph::iad::count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i, int& c) { c += s(i); }, bad);
   return bad;
 }
 

@@ -17,20 +17,28 @@ struct KernelTag {
 template <int Dim, class F>
 decltype(auto) with_kernel(KernelType t, F&& f) {
   switch (t) {
-    case KernelType::Cubic: return f(KernelTag<CubicSpline<Dim>>{});
-    case KernelType::Quintic: return f(KernelTag<QuinticSpline<Dim>>{});
-    case KernelType::WendlandC2: return f(KernelTag<WendlandC2<Dim>>{});
-    case KernelType::WendlandC4: return f(KernelTag<WendlandC4<Dim>>{});
+    case KernelType::Cubic:
+      return f(KernelTag<CubicSpline<Dim>>{});
+    case KernelType::Quintic:
+      return f(KernelTag<QuinticSpline<Dim>>{});
+    case KernelType::WendlandC2:
+      return f(KernelTag<WendlandC2<Dim>>{});
+    case KernelType::WendlandC4:
+      return f(KernelTag<WendlandC4<Dim>>{});
   }
   throw std::invalid_argument("unknown kernel type " + std::to_string(static_cast<int>(t)));
 }
 
 inline const char* kernel_name(KernelType t) {
   switch (t) {
-    case KernelType::Cubic: return "cubic";
-    case KernelType::Quintic: return "quintic";
-    case KernelType::WendlandC2: return "wendland_c2";
-    case KernelType::WendlandC4: return "wendland_c4";
+    case KernelType::Cubic:
+      return "cubic";
+    case KernelType::Quintic:
+      return "quintic";
+    case KernelType::WendlandC2:
+      return "wendland_c2";
+    case KernelType::WendlandC4:
+      return "wendland_c4";
   }
   return "?";
 }

@@ -40,9 +40,9 @@ struct PhysicsOptions {
 
   Gradient gradient = Gradient::Kernel;
 
-  double cfl = 0.3;           // dt <= cfl h / v_sig
-  double accel_factor = 0.25; // dt <= f sqrt(h / |a|)
-  double fixed_dt = 0.0;      // > 0: the seed's fixed step
+  double cfl = 0.3;            // dt <= cfl h / v_sig
+  double accel_factor = 0.25;  // dt <= f sqrt(h / |a|)
+  double fixed_dt = 0.0;       // > 0: the seed's fixed step
 
   bool has_alpha_field() const {
     return viscosity != Viscosity::None && viscosity_switch == ViscositySwitch::MorrisMonaghan;

@@ -41,9 +41,15 @@ InitialConditions<Dim> make_uniform_box(const Box<Dim>& box, int n_per_unit_leng
       const int c = r % n[d];
       r /= n[d];
       switch (placement) {
-        case Placement::Lattice: x[d] = box.lo[d] + (c + 0.5) * s[d]; break;
-        case Placement::Jittered: x[d] = box.lo[d] + (c + 0.5 + jitter * U(rng)) * s[d]; break;
-        case Placement::Random: x[d] = box.lo[d] + (U(rng) + 0.5) * box.extent[d]; break;
+        case Placement::Lattice:
+          x[d] = box.lo[d] + (c + 0.5) * s[d];
+          break;
+        case Placement::Jittered:
+          x[d] = box.lo[d] + (c + 0.5 + jitter * U(rng)) * s[d];
+          break;
+        case Placement::Random:
+          x[d] = box.lo[d] + (U(rng) + 0.5) * box.extent[d];
+          break;
       }
     }
     ic.add(x, v, m, rho, P, h);

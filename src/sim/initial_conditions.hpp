@@ -17,8 +17,8 @@ struct InitialConditions {
   std::vector<double> m, rho, P, h;
 
   std::size_t size() const { return x.size(); }
-  void add(const std::array<double, Dim>& pos, const std::array<double, Dim>& vel, double mass, double density,
-           double pressure, double smoothing) {
+  void add(const std::array<double, Dim>& pos, const std::array<double, Dim>& vel, double mass,
+           double density, double pressure, double smoothing) {
     x.push_back(pos);
     v.push_back(vel);
     m.push_back(mass);

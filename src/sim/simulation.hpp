@@ -68,8 +68,10 @@ class Simulation {
     while (t_target - t_ > 1e-14 * std::max(1.0, std::fabs(t_target))) {
       double dt = stable_dt();
       const double left = t_target - t_;
-      if (dt >= left) dt = left;
-      else if (2.0 * dt > left) dt = 0.5 * left;
+      if (dt >= left)
+        dt = left;
+      else if (2.0 * dt > left)
+        dt = 0.5 * left;
       step(dt);
     }
     t_ = t_target;
@@ -166,32 +168,33 @@ class Simulation {
     const bool thermal = ps_.has(Scalar::ThermalRate), energy = ps_.has(Scalar::InternalEnergy);
     const bool alpha = opt_.has_alpha_field();
     const double amin = opt_.alpha_min, amax = opt_.alpha_max;
-    Kokkos::parallel_for("ksph::predict", Kokkos::RangePolicy<Space>(0, ps_.size()), KOKKOS_LAMBDA(int i) {
-      for (int d = 0; d < Dim; ++d) {
-        double x = f.x(i, d) + (f.v(i, d) + 0.5 * dt * f.a(i, d)) * dt;
-        double v = f.v(i, d) + dt * f.a(i, d);
-        const double lo = g.lo[d], hi = g.lo[d] + g.extent[d];
-        if (g.periodic[d]) {
-          x -= g.extent[d] * math::floor((x - lo) / g.extent[d]);
-          if (x >= hi || x < lo) x = lo;  // round-off at the faces
-        } else if (x < lo || x > hi) {
-          // a particle crossing a face is reflected (walls, and open faces too,
-          // which have no ghosts but must keep particles inside)
-          x = x < lo ? 2.0 * lo - x : 2.0 * hi - x;
-          x = math::min(math::max(x, lo), hi);
-          v = -v;
-          f.a(i, d) = -f.a(i, d);
-        }
-        f.x(i, d) = x;
-        f.v(i, d) = v;
-      }
-      if (thermal) {
-        auto& q = energy ? f.u(i) : f.A(i);
-        q += dt * f.thermal_rate(i);
-        if (q < 0.0) q = 0.0;
-      }
-      if (alpha) f.alpha(i) = math::min(amax, math::max(amin, f.alpha(i) + dt * f.alpha_rate(i)));
-    });
+    Kokkos::parallel_for(
+        "ksph::predict", Kokkos::RangePolicy<Space>(0, ps_.size()), KOKKOS_LAMBDA(int i) {
+          for (int d = 0; d < Dim; ++d) {
+            double x = f.x(i, d) + (f.v(i, d) + 0.5 * dt * f.a(i, d)) * dt;
+            double v = f.v(i, d) + dt * f.a(i, d);
+            const double lo = g.lo[d], hi = g.lo[d] + g.extent[d];
+            if (g.periodic[d]) {
+              x -= g.extent[d] * math::floor((x - lo) / g.extent[d]);
+              if (x >= hi || x < lo) x = lo;  // round-off at the faces
+            } else if (x < lo || x > hi) {
+              // a particle crossing a face is reflected (walls, and open faces too,
+              // which have no ghosts but must keep particles inside)
+              x = x < lo ? 2.0 * lo - x : 2.0 * hi - x;
+              x = math::min(math::max(x, lo), hi);
+              v = -v;
+              f.a(i, d) = -f.a(i, d);
+            }
+            f.x(i, d) = x;
+            f.v(i, d) = v;
+          }
+          if (thermal) {
+            auto& q = energy ? f.u(i) : f.A(i);
+            q += dt * f.thermal_rate(i);
+            if (q < 0.0) q = 0.0;
+          }
+          if (alpha) f.alpha(i) = math::min(amax, math::max(amin, f.alpha(i) + dt * f.alpha_rate(i)));
+        });
   }
 
   void correct(double dt) {
@@ -199,18 +202,19 @@ class Simulation {
     const auto a_new = a_new_;
     const auto rate_new = rate_new_;
     const bool thermal = ps_.has(Scalar::ThermalRate), energy = ps_.has(Scalar::InternalEnergy);
-    Kokkos::parallel_for("ksph::correct", Kokkos::RangePolicy<Space>(0, ps_.size()), KOKKOS_LAMBDA(int i) {
-      for (int d = 0; d < Dim; ++d) {
-        f.v(i, d) += 0.5 * dt * (a_new(i, d) - f.a(i, d));
-        f.a(i, d) = a_new(i, d);
-      }
-      if (thermal) {
-        auto& q = energy ? f.u(i) : f.A(i);
-        q += 0.5 * dt * (rate_new(i) - f.thermal_rate(i));
-        if (q < 0.0) q = 0.0;
-        f.thermal_rate(i) = rate_new(i);
-      }
-    });
+    Kokkos::parallel_for(
+        "ksph::correct", Kokkos::RangePolicy<Space>(0, ps_.size()), KOKKOS_LAMBDA(int i) {
+          for (int d = 0; d < Dim; ++d) {
+            f.v(i, d) += 0.5 * dt * (a_new(i, d) - f.a(i, d));
+            f.a(i, d) = a_new(i, d);
+          }
+          if (thermal) {
+            auto& q = energy ? f.u(i) : f.A(i);
+            q += 0.5 * dt * (rate_new(i) - f.thermal_rate(i));
+            if (q < 0.0) q = 0.0;
+            f.thermal_rate(i) = rate_new(i);
+          }
+        });
   }
 
   // After the first force evaluation the "old" rates are the new ones.
@@ -229,16 +233,17 @@ class Simulation {
       cells_.build(make_cell_grid(box_, radius, n), ps_.position(), n);
       ps_.reorder(cells_.permutation());
       cells_.mark_reordered();
-      density_report_ = density_.template solve<K>(ps_, cells_, adaptive, opt_.eta, opt_.h_tolerance,
-                                                   opt_.h_max_iterations, opt_.needs_velocity_divergence(),
-                                                   opt_.balsara_active());
+      density_report_ =
+          density_.template solve<K>(ps_, cells_, adaptive, opt_.eta, opt_.h_tolerance, opt_.h_max_iterations,
+                                     opt_.needs_velocity_divergence(), opt_.balsara_active());
       if (density_report_.pinned == 0 || radius >= radius_limit || attempt >= 8) break;
       radius *= 1.5;
     }
     update_thermodynamics(ps_, opt_);
-    if (opt_.gradient == Gradient::IAD) iad_singular_ = compute_iad<Dim, Space, K>(ps_, cells_, iad_C_, iad_flag_);
-    ForcePair<Dim, Space, K> pair{{}, FluidViews<Dim, Space>::from(ps_), force_settings(opt_), iad_C_, iad_flag_,
-                                  a_new_, rate_new_};
+    if (opt_.gradient == Gradient::IAD)
+      iad_singular_ = compute_iad<Dim, Space, K>(ps_, cells_, iad_C_, iad_flag_);
+    ForcePair<Dim, Space, K> pair{
+        {}, FluidViews<Dim, Space>::from(ps_), force_settings(opt_), iad_C_, iad_flag_, a_new_, rate_new_};
     for_each_neighbor("ksph::forces", cells_, ps_.position(), pair);
   }
 
@@ -246,8 +251,9 @@ class Simulation {
   double max_h() const {
     double hmax = 0.0;
     const auto h = ps_.scalar(Scalar::SmoothingLength);
-    Kokkos::parallel_reduce("ksph::max_h", Kokkos::RangePolicy<Space>(0, ps_.size()),
-                            KOKKOS_LAMBDA(int i, double& m) { m = math::max(m, h(i)); }, Kokkos::Max<double>(hmax));
+    Kokkos::parallel_reduce(
+        "ksph::max_h", Kokkos::RangePolicy<Space>(0, ps_.size()),
+        KOKKOS_LAMBDA(int i, double& m) { m = math::max(m, h(i)); }, Kokkos::Max<double>(hmax));
     return hmax > 0.0 ? hmax : 1.0;
   }
   // The search radius may not exceed half a periodic box.
