@@ -49,8 +49,3 @@ if(KSPH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Local experiments (not part of the build unless the file exists).
-if(EXISTS /tmp/scratch/sod.cpp)
-  add_executable(scratch_sod /tmp/scratch/sod.cpp)
-  target_link_libraries(scratch_sod PRIVATE ksph_core)
-endif()

@@ -1,2 +1,4 @@
 add_executable(bench_neighbors bench_neighbors.cpp)
 target_link_libraries(bench_neighbors PRIVATE ksph_core)
+add_executable(shock_tube_ladder shock_tube_ladder.cpp)
+target_link_libraries(shock_tube_ladder PRIVATE ksph_core)

@@ -26,10 +26,12 @@ int main(int argc, char** argv) {
   Simulation<2, WendlandC4<2>> sim(ic, o);
   for (int s = 0; s < 25; ++s) sim.step(sim.stable_dt());
   const auto ids = host_ids(sim.particles());
-  const std::vector<std::vector<double>> fields = {
-      host_component(sim.particles(), Vector::Position, 0), host_component(sim.particles(), Vector::Position, 1),
-      host_component(sim.particles(), Vector::Velocity, 0), host_component(sim.particles(), Vector::Velocity, 1),
-      host_scalar(sim.particles(), Scalar::InternalEnergy), host_scalar(sim.particles(), Scalar::ViscosityAlpha)};
+  const std::vector<std::vector<double>> fields = {host_component(sim.particles(), Vector::Position, 0),
+                                                   host_component(sim.particles(), Vector::Position, 1),
+                                                   host_component(sim.particles(), Vector::Velocity, 0),
+                                                   host_component(sim.particles(), Vector::Velocity, 1),
+                                                   host_scalar(sim.particles(), Scalar::InternalEnergy),
+                                                   host_scalar(sim.particles(), Scalar::ViscosityAlpha)};
   std::map<ParticleId, std::size_t> order;
   for (std::size_t i = 0; i < ids.size(); ++i) order[ids[i]] = i;
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a

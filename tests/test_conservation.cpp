@@ -92,8 +92,8 @@ TEST(Conservation, EnergyErrorIsSecondOrderAndBounded) {
   const double coarse = sound_wave_energy_error(0.3, 1e-8, 1.0);
   const double fine = sound_wave_energy_error(0.15, 1e-8, 1.0);
   const double loose = sound_wave_energy_error(0.3, 1e-4, 1.0);
-  std::printf("energy error over one sound crossing: cfl 0.3 %.3e, cfl 0.15 %.3e, h tolerance 1e-4 %.3e\n", coarse,
-              fine, loose);
+  std::printf("energy error over one sound crossing: cfl 0.3 %.3e, cfl 0.15 %.3e, h tolerance 1e-4 %.3e\n",
+              coarse, fine, loose);
   EXPECT_LT(coarse, 1e-9);
   EXPECT_LT(fine, 0.35 * coarse);  // halving dt quarters the error
   EXPECT_LT(loose, 1e-6);          // the default h tolerance costs more than the integrator
@@ -116,7 +116,8 @@ TEST(Conservation, WallsKeepEveryParticleInside) {
   EXPECT_EQ(sim.diagnostics().mass, m0);
   const double e0 = [&] {
     double e = 0;
-    for (std::size_t i = 0; i < ic.size(); ++i) e += 0.5 * ic.m[i] * (ic.v[i][0] * ic.v[i][0] + ic.v[i][1] * ic.v[i][1]);
+    for (std::size_t i = 0; i < ic.size(); ++i)
+      e += 0.5 * ic.m[i] * (ic.v[i][0] * ic.v[i][0] + ic.v[i][1] * ic.v[i][1]);
     return e;
   }();
   // walls do no work: total energy (kinetic + thermal) is kept to integrator accuracy

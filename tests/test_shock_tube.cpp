@@ -20,8 +20,8 @@ ShockTubeSetup sod(int n_left, double eta) {
 }
 
 void report(const char* name, const ShockTubeResult& r) {
-  std::printf("%s: N=%zu steps=%ld L1 rho=%.4e v=%.4e P=%.4e dE/E=%.2e\n", name, r.particles, r.steps, r.l1.rho,
-              r.l1.v, r.l1.P, (r.final.total() - r.initial.total()) / r.initial.total());
+  std::printf("%s: N=%zu steps=%ld L1 rho=%.4e v=%.4e P=%.4e dE/E=%.2e\n", name, r.particles, r.steps,
+              r.l1.rho, r.l1.v, r.l1.P, (r.final.total() - r.initial.total()) / r.initial.total());
 }
 
 void expect_conserved(const ShockTubeResult& r, double energy_tol) {
@@ -31,22 +31,22 @@ void expect_conserved(const ShockTubeResult& r, double energy_tol) {
 }
 
 TEST(ShockTube, Sod1DDefaultMethod) {
-  const auto r = run_shock_tube<1>(sod(400, 1.5), default_method(1.4), 0.2, 0.1, 0.9);
+  const auto r = run_shock_tube<1>(sod(400, 1.0), default_method(1.4, 1), 0.2, 0.1, 0.9);
   report("sod1d default", r);
-  EXPECT_LT(r.l1.rho, 5.1e-3);
-  EXPECT_LT(r.l1.v, 8.4e-3);
-  EXPECT_LT(r.l1.P, 5.4e-3);
+  EXPECT_LT(r.l1.rho, 3.4e-3);
+  EXPECT_LT(r.l1.v, 5.6e-3);
+  EXPECT_LT(r.l1.P, 3.2e-3);
   expect_conserved(r, 1e-5);
 }
 
-TEST(ShockTube, Sod1DConvergesAtLeastAtOrderHalf) {
-  const auto coarse = run_shock_tube<1>(sod(200, 1.5), default_method(1.4), 0.2, 0.1, 0.9);
-  const auto fine = run_shock_tube<1>(sod(800, 1.5), default_method(1.4), 0.2, 0.1, 0.9);
+TEST(ShockTube, Sod1DConvergesNearFirstOrder) {
+  const auto coarse = run_shock_tube<1>(sod(200, 1.0), default_method(1.4, 1), 0.2, 0.1, 0.9);
+  const auto fine = run_shock_tube<1>(sod(800, 1.0), default_method(1.4, 1), 0.2, 0.1, 0.9);
   report("sod1d N_L=200", coarse);
   report("sod1d N_L=800", fine);
   const double order = std::log(coarse.l1.rho / fine.l1.rho) / std::log(4.0);
   std::printf("L1(rho) order %.3f\n", order);
-  EXPECT_GT(order, 0.6);
+  EXPECT_GT(order, 0.8);
 }
 
 TEST(ShockTube, DefaultBeatsTheSeedMethodAtEqualParticleCount) {
@@ -54,37 +54,37 @@ TEST(ShockTube, DefaultBeatsTheSeedMethodAtEqualParticleCount) {
   const double dx_right = 0.5 / (n_left / 8.0);
   // the seed's fixed h must cover the sparse side: 1.2 right-hand spacings
   const auto seed = run_shock_tube<1>(sod(n_left, 1.2), seed_method(1.2 * dx_right, 1.4), 0.2, 0.1, 0.9);
-  const auto ours = run_shock_tube<1>(sod(n_left, 1.5), default_method(1.4), 0.2, 0.1, 0.9);
+  const auto ours = run_shock_tube<1>(sod(n_left, 1.0), default_method(1.4, 1), 0.2, 0.1, 0.9);
   report("sod1d seed method", seed);
   report("sod1d default", ours);
   EXPECT_EQ(seed.particles, ours.particles);
-  EXPECT_LT(ours.l1.rho, 0.8 * seed.l1.rho);
-  EXPECT_LT(ours.l1.v, 0.8 * seed.l1.v);
-  EXPECT_LT(ours.l1.P, 0.8 * seed.l1.P);
+  EXPECT_LT(ours.l1.rho, 0.5 * seed.l1.rho);
+  EXPECT_LT(ours.l1.v, 0.5 * seed.l1.v);
+  EXPECT_LT(ours.l1.P, 0.5 * seed.l1.P);
 }
 
 TEST(ShockTube, Sod1DEntropyFormulation) {
-  PhysicsOptions o = default_method(1.4);
+  PhysicsOptions o = default_method(1.4, 1);
   o.formulation = Formulation::Entropy;
-  const auto r = run_shock_tube<1>(sod(400, 1.5), o, 0.2, 0.1, 0.9);
+  const auto r = run_shock_tube<1>(sod(400, 1.0), o, 0.2, 0.1, 0.9);
   report("sod1d entropy", r);
-  EXPECT_LT(r.l1.rho, 5.1e-3);
-  EXPECT_LT(r.l1.v, 8.4e-3);
+  EXPECT_LT(r.l1.rho, 2.9e-3);
+  EXPECT_LT(r.l1.v, 5.4e-3);
   expect_conserved(r, 1e-5);
 }
 
 TEST(ShockTube, Sod1DWithIntegralApproachToDerivatives) {
-  PhysicsOptions o = default_method(1.4);
+  PhysicsOptions o = default_method(1.4, 1);
   o.gradient = Gradient::IAD;
-  const auto r = run_shock_tube<1>(sod(400, 1.5), o, 0.2, 0.1, 0.9);
+  const auto r = run_shock_tube<1>(sod(400, 1.0), o, 0.2, 0.1, 0.9);
   report("sod1d iad", r);
-  EXPECT_LT(r.l1.rho, 5.1e-3);
-  EXPECT_LT(r.l1.v, 8.4e-3);
+  EXPECT_LT(r.l1.rho, 3.9e-3);
+  EXPECT_LT(r.l1.v, 6.5e-3);
   expect_conserved(r, 1e-4);
 }
 
 TEST(ShockTube, Sod2DPlanarMatches1DExact) {
-  const auto r = run_shock_tube<2>(sod(100, 1.5), default_method(1.4), 0.2, 0.1, 0.9);
+  const auto r = run_shock_tube<2>(sod(100, 1.5), default_method(1.4, 2), 0.2, 0.1, 0.9);
   report("sod2d", r);
   EXPECT_LT(r.l1.rho, 1.55e-2);
   EXPECT_LT(r.l1.v, 3.0e-2);
@@ -92,7 +92,7 @@ TEST(ShockTube, Sod2DPlanarMatches1DExact) {
 }
 
 TEST(ShockTube, Sod3DPlanarMatches1DExact) {
-  const auto r = run_shock_tube<3>(sod(50, 1.5), default_method(1.4), 0.2, 0.1, 0.9);
+  const auto r = run_shock_tube<3>(sod(50, 1.5), default_method(1.4, 3), 0.2, 0.1, 0.9);
   report("sod3d", r);
   EXPECT_LT(r.l1.rho, 3.5e-2);
   EXPECT_LT(r.l1.v, 6.0e-2);
@@ -110,15 +110,15 @@ TEST(ShockTube, SeedTubeFixedVersusAdaptiveH) {
   s.right = {100.0, 0.0, std::pow(100.0, 1.4)};
   s.x_lo = -10, s.x0 = 0, s.x_hi = 10, s.n_left = 5000, s.eta = 1.2;
   const auto fixed = run_shock_tube<1>(s, seed_method(0.05, 1.4, 1e-3), 0.099, -1.0, 1.0);
-  s.eta = 1.5;
-  const auto adaptive = run_shock_tube<1>(s, default_method(1.4), 0.099, -1.0, 1.0);
+  s.eta = 1.0;
+  const auto adaptive = run_shock_tube<1>(s, default_method(1.4, 1), 0.099, -1.0, 1.0);
   report("seed tube fixed h", fixed);
   report("seed tube adaptive h", adaptive);
   EXPECT_EQ(fixed.particles, 6000u);
   EXPECT_EQ(fixed.steps, 99);
   EXPECT_LT(adaptive.l1.rho_rel, 0.5 * fixed.l1.rho_rel);
   EXPECT_LT(adaptive.l1.v_rel, 0.5 * fixed.l1.v_rel);
-  EXPECT_LT(adaptive.l1.rho_rel, 3.1e-3);
+  EXPECT_LT(adaptive.l1.rho_rel, 1.8e-3);
 }
 
 }  // namespace

@@ -35,6 +35,18 @@ class CellList {
   void mark_reordered() { reordered_ = true; }
   bool reordered() const { return reordered_; }
 
+  // How many slots hold a particle other than their own index: 0 means the
+  // particles are already in cell order. The neighbour loop visits candidates
+  // in slot order either way, so whether one reorders changes speed, never results.
+  int displaced() const {
+    const auto perm = perm_;
+    int count = 0;
+    Kokkos::parallel_reduce(
+        "ksph::cells::displaced", Kokkos::RangePolicy<Space>(0, n_),
+        KOKKOS_LAMBDA(int k, int& c) { c += perm(k) != k; }, count);
+    return count;
+  }
+
   const CellGrid<Dim>& grid() const { return grid_; }
   std::size_t size() const { return n_; }
   int cell_count() const { return grid_.total; }

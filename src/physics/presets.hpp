@@ -24,10 +24,15 @@ inline PhysicsOptions seed_method(double h, double gamma, double dt = 0.0) {
 }
 
 // ksph's default: adaptive h with grad-h terms, density-energy formulation,
-// signal-velocity viscosity with a Morris & Monaghan switch, Price (2008) conductivity.
-inline PhysicsOptions default_method(double gamma) {
+// signal-velocity viscosity with a Morris & Monaghan switch, Price (2008)
+// conductivity; Wendland C4 with eta = 1.5 in 2D/3D. In 1D the cubic spline at
+// eta = 1 is both cheaper and more accurate (a B-spline with h equal to the
+// spacing sums to exactly one on a lattice; Wendland kernels overestimate the
+// density at 1D neighbour numbers): measured in perf/README.md.
+inline PhysicsOptions default_method(double gamma, int dim) {
   PhysicsOptions o;
   o.gamma = gamma;
+  if (dim == 1) o.kernel = KernelType::Cubic, o.eta = 1.0;
   return o;
 }
 

@@ -14,9 +14,10 @@ namespace ksph {
 struct ShockTubeSetup {
   GasState left{1.0, 0.0, 1.0}, right{0.125, 0.0, 0.1};
   double x_lo = 0.0, x_hi = 1.0, x0 = 0.5;
-  int n_left = 400;    // particles along x on the left (1D: in total on the left)
-  double width = 0.0;  // 2D/3D: cross-section side; 0 picks a few right-hand spacings
-  double eta = 1.2;    // initial h = eta (m/rho)^(1/d)
+  int n_left = 400;       // particles along x on the left (1D: in total on the left)
+  double width = 0.0;     // 2D/3D: cross-section side; 0 picks a few right-hand spacings
+  double eta = 1.2;       // initial h = eta (m/rho)^(1/d)
+  bool periodic = false;  // periodic along x (a second interface at the ends), else walls
 };
 
 template <int Dim>
@@ -48,8 +49,8 @@ InitialConditions<Dim> make_shock_tube(const ShockTubeSetup& s) {
   for (int d = 0; d < Dim; ++d) {
     ic.box.lo[d] = d == 0 ? s.x_lo : 0.0;
     ic.box.extent[d] = d == 0 ? s.x_hi - s.x_lo : width;
-    ic.box.periodic[d] = d > 0;
-    ic.box.wall[d] = d == 0;
+    ic.box.periodic[d] = d > 0 || s.periodic;
+    ic.box.wall[d] = d == 0 && !s.periodic;
   }
   auto fill = [&](double x_start, int nx, double sx, double st, const GasState& g) {
     const int nt = Dim == 1 ? 1 : static_cast<int>(std::lround(width / st));

@@ -168,6 +168,7 @@ class Simulation {
     const bool thermal = ps_.has(Scalar::ThermalRate), energy = ps_.has(Scalar::InternalEnergy);
     const bool alpha = opt_.has_alpha_field();
     const double amin = opt_.alpha_min, amax = opt_.alpha_max;
+    const bool predict_h = opt_.smoothing == SmoothingMode::Adaptive && ps_.has(Scalar::DivV);
     Kokkos::parallel_for(
         "ksph::predict", Kokkos::RangePolicy<Space>(0, ps_.size()), KOKKOS_LAMBDA(int i) {
           for (int d = 0; d < Dim; ++d) {
@@ -194,6 +195,8 @@ class Simulation {
             if (q < 0.0) q = 0.0;
           }
           if (alpha) f.alpha(i) = math::min(amax, math::max(amin, f.alpha(i) + dt * f.alpha_rate(i)));
+          // first guess for the h iteration: d ln h / dt = div v / d (from rho h^d = const)
+          if (predict_h) f.h(i) *= math::min(1.25, math::max(0.8, 1.0 + dt * f.divv(i) / Dim));
         });
   }
 
@@ -231,8 +234,15 @@ class Simulation {
     for (int attempt = 0;; ++attempt) {
       radius = std::min(radius, radius_limit);
       cells_.build(make_cell_grid(box_, radius, n), ps_.position(), n);
-      ps_.reorder(cells_.permutation());
-      cells_.mark_reordered();
+      // Reordering costs a copy of every attribute: do it once a few per cent
+      // of the particles are out of cell order (results do not depend on it).
+      const int displaced = cells_.displaced();
+      if (displaced > 0 && displaced >= static_cast<int>(0.05 * n)) {
+        ps_.reorder(cells_.permutation());
+        cells_.mark_reordered();
+      } else if (displaced == 0) {
+        cells_.mark_reordered();
+      }
       density_report_ =
           density_.template solve<K>(ps_, cells_, adaptive, opt_.eta, opt_.h_tolerance, opt_.h_max_iterations,
                                      opt_.needs_velocity_divergence(), opt_.balsara_active());
