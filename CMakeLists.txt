@@ -38,8 +38,20 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(ksph_core INTERFACE -fno-math-errno)
 endif()
 
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+target_link_libraries(ksph_core INTERFACE tomlplusplus::tomlplusplus HDF5::HDF5)
+
+# The default scene (`ksph run` without a file) is compiled in from inputs/.
+set(KSPH_DEFAULT_SCENE ${CMAKE_CURRENT_SOURCE_DIR}/inputs/default.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${KSPH_DEFAULT_SCENE})
+file(READ ${KSPH_DEFAULT_SCENE} KSPH_DEFAULT_SCENE_TEXT)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_scene.hpp
+     "#pragma once\n// Generated from inputs/default.toml by CMake.\nnamespace ksph {\ninline constexpr const char* kDefaultSceneText = R\"ksph(${KSPH_DEFAULT_SCENE_TEXT})ksph\";\n}\n")
+
 add_executable(ksph src/app/main.cpp)
-target_link_libraries(ksph PRIVATE ksph_core)
+target_include_directories(ksph PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(ksph PRIVATE ksph_core CLI11::CLI11)
 
 if(KSPH_BUILD_PERF)
   add_subdirectory(perf)

@@ -18,6 +18,7 @@ struct ShockTubeSetup {
   double width = 0.0;     // 2D/3D: cross-section side; 0 picks a few right-hand spacings
   double eta = 1.2;       // initial h = eta (m/rho)^(1/d)
   bool periodic = false;  // periodic along x (a second interface at the ends), else walls
+  bool equal_spacing = false;  // same lattice both sides, masses differ (huge contrasts: LeBlanc)
 };
 
 template <int Dim>
@@ -31,7 +32,7 @@ InitialConditions<Dim> make_shock_tube(const ShockTubeSetup& s) {
   // integer near ratio^(1/d), so both lattices tile the periodic cross-section)
   // and along it ratio / k^(d-1) times.
   const double dl = (s.x0 - s.x_lo) / s.n_left;
-  const double ratio = s.left.rho / s.right.rho;
+  const double ratio = s.equal_spacing ? 1.0 : s.left.rho / s.right.rho;
   const int k = Dim == 1 ? 1 : std::max(1, static_cast<int>(std::lround(std::pow(ratio, 1.0 / Dim))));
   const double dr_x = ratio / std::pow(static_cast<double>(k), Dim - 1) * dl;
   const double dr_t = k * dl;
@@ -41,7 +42,7 @@ InitialConditions<Dim> make_shock_tube(const ShockTubeSetup& s) {
     n_across = std::max(k, static_cast<int>(std::lround(w / dr_t)) * k);
   }
   const double width = n_across * dl;
-  const double m = s.left.rho * std::pow(dl, Dim);
+  const double m_left = s.left.rho * std::pow(dl, Dim);
   const int n_right = static_cast<int>(std::lround((s.x_hi - s.x0) / dr_x));
   if (n_right < 1) throw std::invalid_argument("shock tube: the right side gets no particles");
 
@@ -53,6 +54,7 @@ InitialConditions<Dim> make_shock_tube(const ShockTubeSetup& s) {
     ic.box.wall[d] = d == 0 && !s.periodic;
   }
   auto fill = [&](double x_start, int nx, double sx, double st, const GasState& g) {
+    const double m = s.equal_spacing ? g.rho * sx * std::pow(st, Dim - 1) : m_left;
     const int nt = Dim == 1 ? 1 : static_cast<int>(std::lround(width / st));
     int total = nx;
     for (int d = 1; d < Dim; ++d) total *= nt;

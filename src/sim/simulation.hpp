@@ -32,6 +32,16 @@ class Simulation {
     accept_new_rates();
   }
 
+  // Continues from a saved state: `ps` holds every attribute of the physics as
+  // it was at the end of step `steps` (a snapshot), so nothing is recomputed
+  // and the run continues bitwise as if it had never stopped.
+  Simulation(Particles ps, const Box<Dim>& box, const PhysicsOptions& opt, double t, long steps, double last_dt)
+      : box_(box), opt_(opt), ps_(std::move(ps)), t_(t), last_dt_(last_dt), steps_(steps) {
+    opt_.validate();
+    box_.validate();
+    allocate_scratch();
+  }
+
   const Particles& particles() const { return ps_; }
   Particles& particles() { return ps_; }
   const Box<Dim>& box() const { return box_; }
@@ -63,8 +73,10 @@ class Simulation {
     return dt;
   }
 
-  // Advances to exactly t_target, shortening the last steps to land on it.
-  void advance_to(double t_target) {
+  // Advances to exactly t_target, shortening the last steps to land on it;
+  // calls on_step(*this) after every step.
+  template <class OnStep>
+  void advance_to(double t_target, OnStep&& on_step) {
     while (t_target - t_ > 1e-14 * std::max(1.0, std::fabs(t_target))) {
       double dt = stable_dt();
       const double left = t_target - t_;
@@ -73,8 +85,12 @@ class Simulation {
       else if (2.0 * dt > left)
         dt = 0.5 * left;
       step(dt);
+      on_step(*this);
     }
     t_ = t_target;
+  }
+  void advance_to(double t_target) {
+    advance_to(t_target, [](const Simulation&) {});
   }
 
   void step(double dt) {
@@ -158,8 +174,12 @@ class Simulation {
     if (has_u) Kokkos::deep_copy(ps_.scalar(Scalar::InternalEnergy), th);
     if (has_A) Kokkos::deep_copy(ps_.scalar(Scalar::Entropy), th);
     if (opt_.has_alpha_field()) Kokkos::deep_copy(ps_.scalar(Scalar::ViscosityAlpha), opt_.alpha);
-    a_new_ = VectorView<Dim, Space>("ksph::a_new", n);
-    if (ps_.has(Scalar::ThermalRate)) rate_new_ = ScalarView<Space>("ksph::rate_new", n);
+    allocate_scratch();
+  }
+
+  void allocate_scratch() {
+    a_new_ = VectorView<Dim, Space>("ksph::a_new", ps_.size());
+    if (ps_.has(Scalar::ThermalRate)) rate_new_ = ScalarView<Space>("ksph::rate_new", ps_.size());
   }
 
   void predict(double dt) {

@@ -1,0 +1,171 @@
+#pragma once
+// HDF5 snapshots in the layout SWIFT and GADGET tools read: /Header with the
+// GADGET attributes, /PartType0 with one dataset per attribute (vectors N x 3,
+// zeros in unused dimensions). Every allocated attribute is written, in memory
+// order, so a snapshot is also a bitwise restart point. Written to a temporary
+// name and renamed, so an interrupted run never leaves a truncated snapshot.
+#include <cstdio>
+#include <sstream>
+#include <utility>
+#include <string>
+#include <vector>
+
+#include "core/box.hpp"
+#include "io/hdf5_file.hpp"
+#include "physics/eos.hpp"
+#include "sim/host_copy.hpp"
+
+namespace ksph {
+
+struct SnapshotInfo {
+  double time = 0;
+  long step = 0;
+  double last_dt = 0;
+  std::string scene_text;
+  std::string scene_name;
+  std::string scene_overrides;  // the --set assignments, one per line
+};
+
+struct SnapshotField {
+  std::string name;
+  bool vector;
+};
+
+// The datasets a snapshot of this particle set holds (for XDMF).
+template <int Dim, class Space>
+std::vector<SnapshotField> snapshot_fields(const ParticleSet<Dim, Space>& ps) {
+  std::vector<SnapshotField> f;
+  for (int v = 0; v < kVectorCount; ++v)
+    if (ps.has(static_cast<Vector>(v))) f.push_back({std::string(kVectorNames[v]), true});
+  for (int s = 0; s < kScalarCount; ++s)
+    if (ps.has(static_cast<Scalar>(s))) f.push_back({std::string(kScalarNames[s]), false});
+  if (!ps.has(Scalar::InternalEnergy)) f.push_back({"InternalEnergy", false});
+  f.push_back({"ParticleIDs", false});
+  return f;
+}
+
+template <int Dim, class Space>
+void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, const Box<Dim>& box,
+                    const PhysicsOptions& opt, const SnapshotInfo& info) {
+  const std::string tmp = path + ".tmp";
+  const std::size_t n = ps.size();
+  {
+    h5::Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create " + tmp);
+    {
+      h5::Handle header(H5Gcreate2(file.id(), "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                        "create /Header");
+      const hid_t g = header.id();
+      std::vector<double> boxsize(3, 1.0), lower(3, 0.0);
+      for (int d = 0; d < Dim; ++d) boxsize[d] = box.extent[d], lower[d] = box.lo[d];
+      std::vector<std::uint32_t> count(6, 0), high(6, 0);
+      count[0] = static_cast<std::uint32_t>(n);
+      h5::write_attribute<double>(g, "Time", info.time);
+      h5::write_attribute<double>(g, "Redshift", 0.0);
+      h5::write_attribute<double>(g, "BoxSize", boxsize);
+      h5::write_attribute<double>(g, "BoxLowerCorner", lower);
+      h5::write_attribute<int>(g, "Dimension", Dim);
+      h5::write_attribute<std::uint32_t>(g, "NumPart_ThisFile", count);
+      h5::write_attribute<std::uint32_t>(g, "NumPart_Total", count);
+      h5::write_attribute<std::uint32_t>(g, "NumPart_Total_HighWord", high);
+      h5::write_attribute<double>(g, "MassTable", std::vector<double>(6, 0.0));
+      h5::write_attribute<int>(g, "NumFilesPerSnapshot", 1);
+      h5::write_attribute<double>(g, "Omega0", 0.0);
+      h5::write_attribute<double>(g, "OmegaLambda", 0.0);
+      h5::write_attribute<double>(g, "HubbleParam", 1.0);
+      h5::write_attribute<int>(g, "Flag_DoublePrecision", 1);
+      h5::write_attribute<std::int64_t>(g, "Step", info.step);
+      h5::write_attribute<double>(g, "LastTimeStep", info.last_dt);
+      h5::write_string_attribute(g, "Scene", info.scene_text);
+      h5::write_string_attribute(g, "SceneName", info.scene_name);
+      h5::write_string_attribute(g, "SceneOverrides", info.scene_overrides);
+      h5::write_string_attribute(g, "Code", "ksph");
+    }
+    h5::Handle part(H5Gcreate2(file.id(), "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                    "create /PartType0");
+    for (int v = 0; v < kVectorCount; ++v) {
+      if (!ps.has(static_cast<Vector>(v))) continue;
+      std::vector<double> data(3 * n, 0.0);
+      for (int d = 0; d < Dim; ++d) {
+        const auto c = host_component(ps, static_cast<Vector>(v), d);
+        for (std::size_t i = 0; i < n; ++i) data[3 * i + d] = c[i];
+      }
+      h5::write_dataset<double>(part.id(), std::string(kVectorNames[v]), data, n, 3);
+    }
+    for (int s = 0; s < kScalarCount; ++s)
+      if (ps.has(static_cast<Scalar>(s)))
+        h5::write_dataset<double>(part.id(), std::string(kScalarNames[s]), host_scalar(ps, static_cast<Scalar>(s)),
+                                  n, 1);
+    if (!ps.has(Scalar::InternalEnergy)) {  // derived for the entropy and isothermal formulations
+      const Eos eos = Eos::from(opt);
+      const auto rho = host_scalar(ps, Scalar::Density);
+      const auto A = ps.has(Scalar::Entropy) ? host_scalar(ps, Scalar::Entropy) : std::vector<double>(n, 0.0);
+      std::vector<double> u(n);
+      for (std::size_t i = 0; i < n; ++i) u[i] = eos.internal_energy(rho[i], A[i]);
+      h5::write_dataset<double>(part.id(), "InternalEnergy", u, n, 1);
+    }
+    const auto ids = host_ids(ps);
+    h5::write_dataset<std::uint64_t>(part.id(), "ParticleIDs", std::vector<std::uint64_t>(ids.begin(), ids.end()), n,
+                                     1);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+}
+
+// Reads a snapshot back into a particle set allocated with the physics' fields.
+template <int Dim, class Space>
+void read_snapshot(const std::string& path, ParticleSet<Dim, Space>& ps, SnapshotInfo& info) {
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+  h5::Handle header(H5Gopen2(file.id(), "Header", H5P_DEFAULT), H5Gclose, "open /Header in " + path);
+  info.time = h5::read_attribute<double>(header.id(), "Time").at(0);
+  info.step = static_cast<long>(h5::read_attribute<std::int64_t>(header.id(), "Step").at(0));
+  info.last_dt = h5::read_attribute<double>(header.id(), "LastTimeStep").at(0);
+  info.scene_text = h5::read_string_attribute(header.id(), "Scene");
+  h5::Handle part(H5Gopen2(file.id(), "PartType0", H5P_DEFAULT), H5Gclose, "open /PartType0 in " + path);
+  const std::size_t n = ps.size();
+  auto need = [&](const std::string& name) {
+    if (!h5::has_link(part.id(), name)) throw std::runtime_error(path + ": no dataset /PartType0/" + name);
+  };
+  for (int v = 0; v < kVectorCount; ++v) {
+    if (!ps.has(static_cast<Vector>(v))) continue;
+    const std::string name(kVectorNames[v]);
+    need(name);
+    const auto data = h5::read_dataset<double>(part.id(), name);
+    if (data.size() != 3 * n) throw std::runtime_error(path + ": /PartType0/" + name + " has the wrong size");
+    auto h = Kokkos::create_mirror_view(ps.vector(static_cast<Vector>(v)));
+    for (std::size_t i = 0; i < n; ++i)
+      for (int d = 0; d < Dim; ++d) h(i, d) = data[3 * i + d];
+    Kokkos::deep_copy(ps.vector(static_cast<Vector>(v)), h);
+  }
+  for (int s = 0; s < kScalarCount; ++s) {
+    if (!ps.has(static_cast<Scalar>(s))) continue;
+    const std::string name(kScalarNames[s]);
+    need(name);
+    const auto data = h5::read_dataset<double>(part.id(), name);
+    if (data.size() != n) throw std::runtime_error(path + ": /PartType0/" + name + " has the wrong size");
+    auto h = Kokkos::create_mirror_view(ps.scalar(static_cast<Scalar>(s)));
+    for (std::size_t i = 0; i < n; ++i) h(i) = data[i];
+    Kokkos::deep_copy(ps.scalar(static_cast<Scalar>(s)), h);
+  }
+  const auto ids = h5::read_dataset<std::uint64_t>(part.id(), "ParticleIDs");
+  auto h = Kokkos::create_mirror_view(ps.ids());
+  for (std::size_t i = 0; i < n; ++i) h(i) = ids.at(i);
+  Kokkos::deep_copy(ps.ids(), h);
+}
+
+// Particle count of a snapshot (to allocate before read_snapshot).
+inline std::size_t snapshot_particle_count(const std::string& path) {
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+  h5::Handle header(H5Gopen2(file.id(), "Header", H5P_DEFAULT), H5Gclose, "open /Header in " + path);
+  return h5::read_attribute<std::uint32_t>(header.id(), "NumPart_Total").at(0);
+}
+// The scene text and the --set assignments a snapshot was made with.
+inline std::pair<std::string, std::vector<std::string>> snapshot_scene(const std::string& path) {
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+  h5::Handle header(H5Gopen2(file.id(), "Header", H5P_DEFAULT), H5Gclose, "open /Header in " + path);
+  std::vector<std::string> sets;
+  std::istringstream lines(h5::read_string_attribute(header.id(), "SceneOverrides"));
+  for (std::string l; std::getline(lines, l);)
+    if (!l.empty()) sets.push_back(l);
+  return {h5::read_string_attribute(header.id(), "Scene"), sets};
+}
+
+}  // namespace ksph

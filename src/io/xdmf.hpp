@@ -1,0 +1,51 @@
+#pragma once
+// snapshots.xmf: an XDMF temporal collection over every snapshot (Polyvertex
+// topology, each dataset an attribute), so ParaView opens the whole series in one step.
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "io/snapshot.hpp"
+
+namespace ksph {
+
+struct XdmfEntry {
+  std::string file;  // relative to the .xmf
+  double time;
+  std::size_t particles;
+};
+
+inline void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries,
+                       const std::vector<SnapshotField>& fields) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n<Domain>\n"
+        << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const auto& e : entries) {
+      char t[64];
+      std::snprintf(t, sizeof t, "%.17g", e.time);
+      out << "  <Grid Name=\"" << e.file << "\" GridType=\"Uniform\">\n"
+          << "    <Time Value=\"" << t << "\"/>\n"
+          << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << e.particles << "\"/>\n"
+          << "    <Geometry GeometryType=\"XYZ\">\n"
+          << "      <DataItem Dimensions=\"" << e.particles << " 3\" NumberType=\"Float\" Precision=\"8\" "
+          << "Format=\"HDF\">" << e.file << ":/PartType0/Coordinates</DataItem>\n    </Geometry>\n";
+      for (const auto& f : fields) {
+        if (f.name == "Coordinates") continue;
+        const bool id = f.name == "ParticleIDs";
+        out << "    <Attribute Name=\"" << f.name << "\" AttributeType=\"" << (f.vector ? "Vector" : "Scalar")
+            << "\" Center=\"Node\">\n      <DataItem Dimensions=\"" << e.particles << (f.vector ? " 3" : "")
+            << "\" NumberType=\"" << (id ? "UInt" : "Float") << "\" Precision=\"8\" Format=\"HDF\">" << e.file
+            << ":/PartType0/" << f.name << "</DataItem>\n    </Attribute>\n";
+      }
+      out << "  </Grid>\n";
+    }
+    out << "</Grid>\n</Domain>\n</Xdmf>\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+}
+
+}  // namespace ksph

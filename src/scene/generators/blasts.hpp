@@ -1,0 +1,125 @@
+#pragma once
+// Scene kinds "sedov_blast" and "noh" (2D/3D).
+//  sedov_blast: uniform cold gas (rho0, P0 -> 0) with energy E deposited, kernel
+//    weighted, in the particles near the origin; shock radius
+//    R_s = xi0 (E t^2 / rho0)^(1/(d+2)) (Kamm & Timmes 2007 constants).
+//  noh: rho0 = 1, v = -r_hat, P ~ 0; post-shock rho = ((g+1)/(g-1))^d behind the
+//    shock at r_s = (g-1)/2 t; pre-shock rho = (1 + t/r)^(d-1).
+#include <cmath>
+#include <map>
+
+#include "scene/box_keys.hpp"
+#include "scene/generators/lattice.hpp"
+#include "scene/host_state.hpp"
+#include "scene/scene.hpp"
+#include "sim/initial_conditions.hpp"
+
+namespace ksph {
+
+template <int Dim>
+InitialConditions<Dim> generate_sedov(SceneDoc& doc, const Scene& scene) {
+  if (Dim < 2) throw SceneError(doc.file() + ": kind 'sedov_blast' needs scene.dimension = 2 or 3");
+  std::array<double, Dim> lo, hi;
+  lo.fill(-0.5), hi.fill(0.5);
+  const Box<Dim> box = read_box<Dim>(doc, lo, hi, {"periodic"});
+  const double n = static_cast<double>(doc.get_int("initial.n", Dim == 2 ? 64 : 24, 1));
+  const double rho0 = doc.get_double_in("initial.rho", 1.0, 0.0, 1e300);
+  const double P0 = doc.get_double_in("initial.P", 1e-5, 0.0, 1e300);
+  const double E = doc.get_double_in("initial.energy", 1.0, 0.0, 1e300);
+  const double cell = lattice_cell_volume<Dim>(box, n);
+  const double eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+  const double h = eta * std::pow(cell, 1.0 / Dim);
+  const double gamma = scene.physics.gamma;
+  InitialConditions<Dim> ic;
+  ic.box = box;
+  for_each_lattice_point<Dim>(box, n, [&](const std::array<double, Dim>& x) {
+    ic.add(x, {}, rho0 * cell, rho0, P0, h);
+  });
+  // deposit E with Gaussian-like weights over the particles within 2h of the centre
+  std::vector<double> w(ic.size(), 0.0);
+  double wsum = 0;
+  for (std::size_t i = 0; i < ic.size(); ++i) {
+    double r2 = 0;
+    for (int d = 0; d < Dim; ++d) r2 += ic.x[i][d] * ic.x[i][d];
+    if (r2 < 4 * h * h) w[i] = std::exp(-r2 / (h * h)), wsum += w[i];
+  }
+  for (std::size_t i = 0; i < ic.size(); ++i)
+    if (w[i] > 0) ic.P[i] += (gamma - 1.0) * rho0 * (E * w[i] / wsum) / ic.m[i];  // P = (g-1) rho u
+  return ic;
+}
+
+inline double sedov_xi0(int dim, double gamma) {
+  const bool g53 = std::fabs(gamma - 5.0 / 3.0) < 1e-6;
+  if (dim == 3) return g53 ? 1.15167 : 1.03278;
+  if (dim == 2) return g53 ? 1.15379 : 1.00402;
+  return g53 ? 1.49137 : 1.22896;
+}
+
+// Shock radius: the radius of the density peak, against R_s(t).
+template <int Dim>
+std::map<std::string, double> analyze_sedov(SceneDoc& doc, const Scene& scene, const HostState<Dim>& st) {
+  const double rho0 = doc.get_double("initial.rho", 1.0), E = doc.get_double("initial.energy", 1.0);
+  const double g = scene.physics.gamma;
+  const bool tabulated = std::fabs(g - 5.0 / 3.0) < 1e-6 || std::fabs(g - 1.4) < 1e-6;
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < st.rho.size(); ++i)
+    if (st.rho[i] > st.rho[peak]) peak = i;
+  double r = 0;
+  for (int d = 0; d < Dim; ++d) r += st.x[d][peak] * st.x[d][peak];
+  std::map<std::string, double> out{{"shock_radius", std::sqrt(r)}, {"peak_density", st.rho[peak]}};
+  if (tabulated)
+    out["shock_radius_exact"] = sedov_xi0(Dim, g) * std::pow(E * st.time * st.time / rho0, 1.0 / (Dim + 2));
+  return out;
+}
+
+template <int Dim>
+InitialConditions<Dim> generate_noh(SceneDoc& doc, const Scene& scene) {
+  if (Dim < 2) throw SceneError(doc.file() + ": kind 'noh' needs scene.dimension = 2 or 3");
+  std::array<double, Dim> lo, hi;
+  lo.fill(-1.0), hi.fill(1.0);
+  const Box<Dim> box = read_box<Dim>(doc, lo, hi, {"wall"});
+  const double n = static_cast<double>(doc.get_int("initial.n", Dim == 2 ? 32 : 12, 1));
+  const double P0 = doc.get_double_in("initial.P", 1e-6, 0.0, 1e300);
+  const double cell = lattice_cell_volume<Dim>(box, n);
+  const double eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+  InitialConditions<Dim> ic;
+  ic.box = box;
+  for_each_lattice_point<Dim>(box, n, [&](const std::array<double, Dim>& x) {
+    double r = 0;
+    for (int d = 0; d < Dim; ++d) r += x[d] * x[d];
+    r = std::sqrt(r);
+    std::array<double, Dim> v{};
+    for (int d = 0; d < Dim; ++d) v[d] = r > 0 ? -x[d] / r : 0.0;
+    ic.add(x, v, cell, 1.0, P0, eta * std::pow(cell, 1.0 / Dim));
+  });
+  return ic;
+}
+
+// Density L1 against the exact solution for r < min(0.8 r_box, pre-shock region not
+// yet reached by the boundary's rarefaction), and the central deficit separately.
+template <int Dim>
+std::map<std::string, double> analyze_noh(SceneDoc&, const Scene& scene, const HostState<Dim>& st) {
+  const double g = scene.physics.gamma, t = st.time;
+  const double rs = 0.5 * (g - 1.0) * t, post = std::pow((g + 1.0) / (g - 1.0), Dim);
+  const double rmax = std::max(0.5 - t, rs + 0.05);
+  double err = 0, plateau = 0, centre = 0;
+  std::size_t count = 0, n_plateau = 0, n_centre = 0;
+  for (std::size_t i = 0; i < st.rho.size(); ++i) {
+    double r = 0;
+    for (int d = 0; d < Dim; ++d) r += st.x[d][i] * st.x[d][i];
+    r = std::sqrt(r);
+    if (r > rmax || r == 0) continue;
+    const double exact = r < rs ? post : std::pow(1.0 + t / r, Dim - 1);
+    err += std::fabs(st.rho[i] - exact);
+    ++count;
+    if (r < 0.5 * rs && r > 0.2 * rs) plateau += st.rho[i], ++n_plateau;
+    if (r < 0.1 * rs) centre += st.rho[i], ++n_centre;
+  }
+  return {{"L1_rho", count ? err / count : 0.0},
+          {"plateau_density", n_plateau ? plateau / n_plateau : 0.0},
+          {"plateau_density_exact", post},
+          {"central_density", n_centre ? centre / n_centre : 0.0},
+          {"shock_radius_exact", rs}};
+}
+
+}  // namespace ksph

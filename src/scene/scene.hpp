@@ -1,0 +1,129 @@
+#pragma once
+// What a scene file holds beyond its initial conditions: dimension, physics,
+// end time, output schedule and folder. parse_scene() reads these keys; the
+// generator of the scene's kind reads its own [initial] and [box] keys.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "physics/kernel_dispatch.hpp"
+#include "physics/options.hpp"
+#include "scene/scene_doc.hpp"
+
+namespace ksph {
+
+struct Scene {
+  std::string name, kind, description;
+  int dim = 1;
+  PhysicsOptions physics;
+  double t_end = 0;
+  std::vector<double> output_times;  // increasing, the last one is t_end
+  std::string out_dir;
+  int diagnostics_every = 1;
+  int progress_seconds = 2;
+};
+
+inline KernelType parse_kernel(const std::string& k) {
+  if (k == "cubic") return KernelType::Cubic;
+  if (k == "quintic") return KernelType::Quintic;
+  if (k == "wendland_c2") return KernelType::WendlandC2;
+  return KernelType::WendlandC4;
+}
+
+inline double default_eta(KernelType k, int dim) {
+  switch (k) {
+    case KernelType::Cubic: return dim == 1 ? 1.0 : 1.2;
+    case KernelType::Quintic: return 1.0;
+    default: return 1.5;
+  }
+}
+
+inline PhysicsOptions read_physics(SceneDoc& doc, int dim) {
+  PhysicsOptions o;
+  const std::string form = doc.get_choice("physics.formulation", "energy", {"energy", "entropy", "isothermal"});
+  o.formulation = form == "energy" ? Formulation::Energy
+                                   : (form == "entropy" ? Formulation::Entropy : Formulation::Isothermal);
+  if (o.formulation == Formulation::Isothermal) {
+    o.sound_speed = doc.get_double_in("physics.sound_speed", 1.0, 0.0, 1e300);
+    o.gamma = 1.0 + 1e-9;  // unused by the isothermal EOS
+  } else {
+    o.gamma = doc.get_double_in("physics.gamma", 5.0 / 3.0, 1.0, 1e300);
+  }
+  o.kernel = parse_kernel(doc.get_choice("physics.kernel", dim == 1 ? "cubic" : "wendland_c4",
+                                         {"cubic", "quintic", "wendland_c2", "wendland_c4"}));
+  const std::string smoothing = doc.get_choice("physics.smoothing", "adaptive", {"adaptive", "fixed"});
+  if (smoothing == "fixed") {
+    o.smoothing = SmoothingMode::Fixed;
+    if (!doc.has("physics.h")) doc.require_double("physics.h");  // fixed h needs its value
+    o.h_fixed = doc.get_double_in("physics.h", 0.0, 0.0, 1e300);
+  } else {
+    o.smoothing = SmoothingMode::Adaptive;
+    o.eta = doc.get_double_in("physics.eta", default_eta(o.kernel, dim), 0.0, 1e300);
+    o.h_tolerance = doc.get_double_in("physics.h_tolerance", 1e-4, 0.0, 0.1);
+    o.h_max_iterations = static_cast<int>(doc.get_int("physics.h_max_iterations", 30, 1));
+  }
+  o.cfl = doc.get_double_in("physics.cfl", 0.3, 0.0, 1.0 + 1e-12);
+  o.accel_factor = doc.get_double_in("physics.accel_factor", 0.25, 0.0, 1e300);
+  o.fixed_dt = doc.get_double_in("physics.dt", 0.0, 0.0, 1e300, true);
+  o.gradient = doc.get_choice("physics.gradient", "kernel", {"kernel", "iad"}) == "iad" ? Gradient::IAD
+                                                                                      : Gradient::Kernel;
+
+  const std::string visc = doc.get_choice("physics.viscosity.form", "signal_velocity",
+                                          {"signal_velocity", "classic", "none"});
+  o.viscosity = visc == "none" ? Viscosity::None
+                               : (visc == "classic" ? Viscosity::Classic : Viscosity::SignalVelocity);
+  if (o.viscosity != Viscosity::None) {
+    o.alpha = doc.get_double_in("physics.viscosity.alpha", 1.0, 0.0, 1e300, true);
+    o.beta = doc.get_double_in("physics.viscosity.beta", 2.0, 0.0, 1e300, true);
+    o.balsara = doc.get_bool("physics.viscosity.balsara", false);
+    const std::string sw = doc.get_choice("physics.viscosity.switch", o.viscosity == Viscosity::Classic ? "none" : "morris_monaghan",
+                                          {"morris_monaghan", "none"});
+    o.viscosity_switch = sw == "none" ? ViscositySwitch::None : ViscositySwitch::MorrisMonaghan;
+    if (o.viscosity_switch != ViscositySwitch::None) {
+      o.alpha_min = doc.get_double_in("physics.viscosity.alpha_min", 0.1, 0.0, 1e300, true);
+      o.alpha_max = doc.get_double_in("physics.viscosity.alpha_max", 1.0, 0.0, 1e300, true);
+      o.switch_decay = doc.get_double_in("physics.viscosity.decay", 0.1, 0.0, 1e300);
+      if (o.alpha_max < o.alpha_min)
+        doc.fail_value("physics.viscosity.alpha_max", "a number >= alpha_min", o.alpha_max);
+    }
+  } else {
+    o.viscosity_switch = ViscositySwitch::None;
+  }
+  if (o.formulation == Formulation::Energy) {
+    o.conductivity = doc.get_bool("physics.conductivity.enabled", true);
+    if (o.conductivity) o.alpha_u = doc.get_double_in("physics.conductivity.alpha_u", 1.0, 0.0, 1e300, true);
+  } else {
+    o.conductivity = false;
+  }
+  return o;
+}
+
+// The common keys; the generator reads [initial] and [box].
+inline Scene read_scene(SceneDoc& doc, const std::string& default_name) {
+  Scene s;
+  s.kind = doc.get_string("scene.kind", "");
+  if (s.kind.empty()) throw SceneError(doc.file() + ": key 'scene.kind' is required (see `ksph scenes`)");
+  s.name = doc.get_string("scene.name", default_name);
+  s.description = doc.get_string("scene.description", "");
+  s.dim = static_cast<int>(doc.get_int("scene.dimension", 1, 1));
+  if (s.dim > 3) doc.fail_value("scene.dimension", "1, 2 or 3", s.dim);
+  s.physics = read_physics(doc, s.dim);
+  if (!doc.has("time.end")) doc.require_double("time.end");
+  s.t_end = doc.get_double_in("time.end", 0.0, 0.0, 1e300);
+  if (doc.has("time.output_times")) {
+    s.output_times = doc.get_doubles("time.output_times", {});
+    for (std::size_t k = 0; k < s.output_times.size(); ++k)
+      if (!(s.output_times[k] > 0 && s.output_times[k] <= s.t_end) || (k && s.output_times[k] <= s.output_times[k - 1]))
+        doc.fail_value("time.output_times", "increasing times in (0, time.end]", s.output_times[k]);
+    if (s.output_times.empty() || s.output_times.back() < s.t_end) s.output_times.push_back(s.t_end);
+  } else {
+    const long n = doc.get_int("time.snapshots", 10, 1);
+    for (long k = 1; k <= n; ++k) s.output_times.push_back(s.t_end * static_cast<double>(k) / n);
+  }
+  s.out_dir = doc.get_string("output.dir", "runs/" + s.name);
+  s.diagnostics_every = static_cast<int>(doc.get_int("output.diagnostics_every", 1, 1));
+  s.progress_seconds = static_cast<int>(doc.get_int("output.progress_seconds", 2, 0));
+  return s;
+}
+
+}  // namespace ksph
