@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
   CLI::App app{"ksph: smoothed particle hydrodynamics on Kokkos (OpenMP or CUDA)", "ksph"};
   app.set_version_flag("--version", std::string("ksph 0.1.0, Kokkos ") + std::to_string(KOKKOS_VERSION));
   app.require_subcommand(1);
-  app.footer("Kokkos flags (e.g. --kokkos-threads=2) go anywhere on the line.\nExit status: 0 success, 1 run failed, 2 bad input.");
+  app.footer(
+      "Kokkos flags (e.g. --kokkos-threads=2) go anywhere on the line.\nExit status: 0 success, 1 run "
+      "failed, 2 bad input.");
 
   ksph::RunRequest req;
   auto* run = app.add_subcommand("run", "run a scene (no scene: the built-in Kelvin-Helmholtz default)");

@@ -107,9 +107,10 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
     diag.write(0, d0);
     write_output();
   }
-  std::fprintf(stderr, "ksph: %s (%s, %dD): %zu particles, %zu bytes/particle, t %.4g -> %.4g, output in %s\n",
-               scene.name.c_str(), scene.kind.c_str(), Dim, s.particles().size(), s.particles().bytes_per_particle(),
-               s.time(), scene.t_end, out.c_str());
+  std::fprintf(stderr,
+               "ksph: %s (%s, %dD): %zu particles, %zu bytes/particle, t %.4g -> %.4g, output in %s\n",
+               scene.name.c_str(), scene.kind.c_str(), Dim, s.particles().size(),
+               s.particles().bytes_per_particle(), s.time(), scene.t_end, out.c_str());
   Progress progress(scene.t_end, s.particles().size(), scene.progress_seconds);
   progress.start(s.steps(), s.time());
   const auto t0 = std::chrono::steady_clock::now();
@@ -177,8 +178,10 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
   cons.add("mass_final", d1.mass);
   cons.add("energy_initial", d0.total());
   cons.add("energy_final", d1.total());
-  cons.add("energy_relative_drift", d0.total() != 0 ? (d1.total() - d0.total()) / std::fabs(d0.total()) : 0.0);
-  for (int d = 0; d < 3; ++d) cons.add(std::string("momentum_drift_") + "xyz"[d], d1.momentum[d] - d0.momentum[d]);
+  cons.add("energy_relative_drift",
+           d0.total() != 0 ? (d1.total() - d0.total()) / std::fabs(d0.total()) : 0.0);
+  for (int d = 0; d < 3; ++d)
+    cons.add(std::string("momentum_drift_") + "xyz"[d], d1.momentum[d] - d0.momentum[d]);
   cons.add("max_unconverged_h", max_unconverged);
   j.add_object("conservation", cons);
   j.add_object("errors", errors);
@@ -189,7 +192,8 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
     f.close();
     fs::rename(p + ".tmp", p);
   }
-  std::fprintf(stderr, "ksph: done: %ld steps in %.2f s (%.3g particle-steps/s); wrote %d snapshots, snapshots.xmf, "
+  std::fprintf(stderr,
+               "ksph: done: %ld steps in %.2f s (%.3g particle-steps/s); wrote %d snapshots, snapshots.xmf, "
                "diagnostics.csv, summary.json in %s\n",
                steps, wall, wall > 0 ? s.particles().size() * steps / wall : 0.0, next_snapshot, out.c_str());
   return 0;
@@ -210,14 +214,16 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
   std::string out = req.out_dir.empty() ? scene.out_dir : req.out_dir;
   if (!req.restart.empty() && req.out_dir.empty()) out = fs::path(req.restart).parent_path().string();
   if (out.empty()) out = ".";
-  const std::size_t bytes =
-      ParticleSet<Dim>(0, scene.physics.required_fields()).bytes_per_particle();  // what the run will allocate
+  const std::size_t bytes = ParticleSet<Dim>(0, scene.physics.required_fields())
+                                .bytes_per_particle();  // what the run will allocate
   if (req.check_only) {
     std::string terms;
     for (const auto& t : active_terms(scene.physics)) terms += (terms.empty() ? "" : ", ") + t;
-    std::printf("%s: ok: %s, kind %s, %dD, %zu particles, %zu bytes/particle, t_end %g, %zu snapshots -> %s\n  terms: %s\n",
-                doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, ic.size(), bytes, scene.t_end,
-                scene.output_times.size() + 1, out.c_str(), terms.c_str());
+    std::printf(
+        "%s: ok: %s, kind %s, %dD, %zu particles, %zu bytes/particle, t_end %g, %zu snapshots -> %s\n  "
+        "terms: %s\n",
+        doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, ic.size(), bytes, scene.t_end,
+        scene.output_times.size() + 1, out.c_str(), terms.c_str());
     return 0;
   }
   std::error_code ec;
@@ -250,9 +256,12 @@ inline int run_scene(const RunRequest& req) {
   Scene scene = read_scene(doc, stem);
   const SceneKind& kind = find_scene_kind(doc, scene.kind);
   switch (scene.dim) {
-    case 1: return run_dimension<1>(doc, scene, kind, req);
-    case 2: return run_dimension<2>(doc, scene, kind, req);
-    default: return run_dimension<3>(doc, scene, kind, req);
+    case 1:
+      return run_dimension<1>(doc, scene, kind, req);
+    case 2:
+      return run_dimension<2>(doc, scene, kind, req);
+    default:
+      return run_dimension<3>(doc, scene, kind, req);
   }
 }
 

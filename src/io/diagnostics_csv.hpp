@@ -10,7 +10,8 @@ namespace ksph {
 
 class DiagnosticsCsv {
  public:
-  DiagnosticsCsv(const std::string& path, bool append) : out_(path, append ? std::ios::app : std::ios::trunc) {
+  DiagnosticsCsv(const std::string& path, bool append)
+      : out_(path, append ? std::ios::app : std::ios::trunc) {
     if (!out_) throw std::runtime_error("cannot write " + path);
     if (!append)
       out_ << "step,time,dt,kinetic,thermal,total,momentum_x,momentum_y,momentum_z,mass,h_min,h_max,"
@@ -18,8 +19,9 @@ class DiagnosticsCsv {
   }
   void write(long step, const Diagnostics& d) {
     char line[512];
-    std::snprintf(line, sizeof line, "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%g,%g,%d\n",
-                  step, d.time, d.dt, d.kinetic, d.thermal, d.total(), d.momentum[0], d.momentum[1], d.momentum[2],
+    std::snprintf(line, sizeof line,
+                  "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.9g,%.9g,%g,%g,%d\n", step,
+                  d.time, d.dt, d.kinetic, d.thermal, d.total(), d.momentum[0], d.momentum[1], d.momentum[2],
                   d.mass, d.h_min, d.h_max, d.nnb_min, d.nnb_max, d.h_unconverged);
     out_ << line;
     out_.flush();

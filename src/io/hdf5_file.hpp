@@ -33,15 +33,25 @@ inline void check(herr_t status, const std::string& what) {
 template <class T>
 hid_t native_type();
 template <>
-inline hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
+inline hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
 template <>
-inline hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+inline hid_t native_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
 template <>
-inline hid_t native_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
+inline hid_t native_type<std::uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
 template <>
-inline hid_t native_type<std::uint32_t>() { return H5T_NATIVE_UINT32; }
+inline hid_t native_type<std::uint32_t>() {
+  return H5T_NATIVE_UINT32;
+}
 template <>
-inline hid_t native_type<int>() { return H5T_NATIVE_INT; }
+inline hid_t native_type<int>() {
+  return H5T_NATIVE_INT;
+}
 
 template <class T>
 void write_attribute(hid_t obj, const std::string& name, const std::vector<T>& values) {
@@ -84,23 +94,29 @@ inline std::string read_string_attribute(hid_t obj, const std::string& name) {
 
 // rows x cols dataset (cols == 1 writes a 1-D dataset).
 template <class T>
-void write_dataset(hid_t group, const std::string& name, const std::vector<T>& data, hsize_t rows, hsize_t cols) {
+void write_dataset(hid_t group, const std::string& name, const std::vector<T>& data, hsize_t rows,
+                   hsize_t cols) {
   const hsize_t dims[2] = {rows, cols};
   Handle space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose, "create dataspace");
-  Handle set(H5Dcreate2(group, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-             H5Dclose, "create dataset " + name);
-  if (rows * cols > 0) check(H5Dwrite(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
-                             "write dataset " + name);
+  Handle set(
+      H5Dcreate2(group, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose, "create dataset " + name);
+  if (rows * cols > 0)
+    check(H5Dwrite(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
+          "write dataset " + name);
 }
 template <class T>
 std::vector<T> read_dataset(hid_t group, const std::string& name) {
   Handle set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
   Handle space(H5Dget_space(set.id()), H5Sclose, "get dataspace");
   std::vector<T> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id())));
-  if (!v.empty()) check(H5Dread(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
-                        "read dataset " + name);
+  if (!v.empty())
+    check(H5Dread(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+          "read dataset " + name);
   return v;
 }
-inline bool has_link(hid_t group, const std::string& name) { return H5Lexists(group, name.c_str(), H5P_DEFAULT) > 0; }
+inline bool has_link(hid_t group, const std::string& name) {
+  return H5Lexists(group, name.c_str(), H5P_DEFAULT) > 0;
+}
 
 }  // namespace ksph::h5

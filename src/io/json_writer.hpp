@@ -10,27 +10,38 @@ namespace ksph {
 
 class JsonObject {
  public:
-  void add(const std::string& key, const std::string& value) { items_.push_back(quote(key) + ": " + quote(value)); }
+  void add(const std::string& key, const std::string& value) {
+    items_.push_back(quote(key) + ": " + quote(value));
+  }
   void add(const std::string& key, const char* value) { add(key, std::string(value)); }
   void add(const std::string& key, double value) {
     char buf[64];
-    if (std::isfinite(value)) std::snprintf(buf, sizeof buf, "%.10g", value);
-    else std::snprintf(buf, sizeof buf, "null");
+    if (std::isfinite(value))
+      std::snprintf(buf, sizeof buf, "%.10g", value);
+    else
+      std::snprintf(buf, sizeof buf, "null");
     items_.push_back(quote(key) + ": " + buf);
   }
-  void add(const std::string& key, long value) { items_.push_back(quote(key) + ": " + std::to_string(value)); }
+  void add(const std::string& key, long value) {
+    items_.push_back(quote(key) + ": " + std::to_string(value));
+  }
   void add(const std::string& key, int value) { add(key, static_cast<long>(value)); }
-  void add(const std::string& key, bool value) { items_.push_back(quote(key) + ": " + (value ? "true" : "false")); }
+  void add(const std::string& key, bool value) {
+    items_.push_back(quote(key) + ": " + (value ? "true" : "false"));
+  }
   void add(const std::string& key, const std::vector<std::string>& list) {
     std::string s = "[";
     for (std::size_t k = 0; k < list.size(); ++k) s += (k ? ", " : "") + quote(list[k]);
     items_.push_back(quote(key) + ": " + s + "]");
   }
-  void add_object(const std::string& key, const JsonObject& o) { items_.push_back(quote(key) + ": " + o.str(2)); }
+  void add_object(const std::string& key, const JsonObject& o) {
+    items_.push_back(quote(key) + ": " + o.str(2));
+  }
   std::string str(int indent = 0) const {
     const std::string pad(indent + 2, ' '), end(indent, ' ');
     std::string s = "{\n";
-    for (std::size_t k = 0; k < items_.size(); ++k) s += pad + items_[k] + (k + 1 < items_.size() ? ",\n" : "\n");
+    for (std::size_t k = 0; k < items_.size(); ++k)
+      s += pad + items_[k] + (k + 1 < items_.size() ? ",\n" : "\n");
     return s + end + "}";
   }
 
@@ -38,10 +49,14 @@ class JsonObject {
   static std::string quote(const std::string& v) {
     std::string s = "\"";
     for (char c : v) {
-      if (c == '"' || c == '\\') s += '\\', s += c;
-      else if (c == '\n') s += "\\n";
-      else if (static_cast<unsigned char>(c) < 0x20) s += ' ';
-      else s += c;
+      if (c == '"' || c == '\\')
+        s += '\\', s += c;
+      else if (c == '\n')
+        s += "\\n";
+      else if (static_cast<unsigned char>(c) < 0x20)
+        s += ' ';
+      else
+        s += c;
     }
     return s + "\"";
   }

@@ -12,8 +12,12 @@ namespace ksph {
 class Progress {
  public:
   Progress(double t_end, std::size_t particles, double interval_s)
-      : t_end_(t_end), n_(particles), tty_(isatty(STDERR_FILENO) == 1),
-        interval_(tty_ ? interval_s : 10.0 * interval_s), start_(clock::now()), last_(start_) {}
+      : t_end_(t_end),
+        n_(particles),
+        tty_(isatty(STDERR_FILENO) == 1),
+        interval_(tty_ ? interval_s : 10.0 * interval_s),
+        start_(clock::now()),
+        last_(start_) {}
 
   void update(long step, double t, double dt) {
     if (interval_ <= 0) return;

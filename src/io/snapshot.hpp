@@ -6,8 +6,8 @@
 // name and renamed, so an interrupted run never leaves a truncated snapshot.
 #include <cstdio>
 #include <sstream>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/box.hpp"
@@ -50,7 +50,8 @@ void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, 
   const std::string tmp = path + ".tmp";
   const std::size_t n = ps.size();
   {
-    h5::Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create " + tmp);
+    h5::Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                    "create " + tmp);
     {
       h5::Handle header(H5Gcreate2(file.id(), "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                         "create /Header");
@@ -91,23 +92,32 @@ void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, 
       }
       h5::write_dataset<double>(part.id(), std::string(kVectorNames[v]), data, n, 3);
     }
-    for (int s = 0; s < kScalarCount; ++s)
-      if (ps.has(static_cast<Scalar>(s)))
-        h5::write_dataset<double>(part.id(), std::string(kScalarNames[s]), host_scalar(ps, static_cast<Scalar>(s)),
-                                  n, 1);
+    // The step ends with the corrected u (or A); pressure is written from it,
+    // so P = EOS(rho, u) holds in the file (the solver recomputes P anyway).
+    const Eos eos = Eos::from(opt);
+    const auto rho = host_scalar(ps, Scalar::Density);
+    const auto thermal =
+        ps.has(Scalar::InternalEnergy)
+            ? host_scalar(ps, Scalar::InternalEnergy)
+            : (ps.has(Scalar::Entropy) ? host_scalar(ps, Scalar::Entropy) : std::vector<double>(n, 0.0));
+    for (int s = 0; s < kScalarCount; ++s) {
+      if (!ps.has(static_cast<Scalar>(s))) continue;
+      auto values = host_scalar(ps, static_cast<Scalar>(s));
+      if (static_cast<Scalar>(s) == Scalar::Pressure)
+        for (std::size_t i = 0; i < n; ++i) values[i] = eos.pressure(rho[i], thermal[i]);
+      h5::write_dataset<double>(part.id(), std::string(kScalarNames[s]), values, n, 1);
+    }
     if (!ps.has(Scalar::InternalEnergy)) {  // derived for the entropy and isothermal formulations
-      const Eos eos = Eos::from(opt);
-      const auto rho = host_scalar(ps, Scalar::Density);
-      const auto A = ps.has(Scalar::Entropy) ? host_scalar(ps, Scalar::Entropy) : std::vector<double>(n, 0.0);
       std::vector<double> u(n);
-      for (std::size_t i = 0; i < n; ++i) u[i] = eos.internal_energy(rho[i], A[i]);
+      for (std::size_t i = 0; i < n; ++i) u[i] = eos.internal_energy(rho[i], thermal[i]);
       h5::write_dataset<double>(part.id(), "InternalEnergy", u, n, 1);
     }
     const auto ids = host_ids(ps);
-    h5::write_dataset<std::uint64_t>(part.id(), "ParticleIDs", std::vector<std::uint64_t>(ids.begin(), ids.end()), n,
-                                     1);
+    h5::write_dataset<std::uint64_t>(part.id(), "ParticleIDs",
+                                     std::vector<std::uint64_t>(ids.begin(), ids.end()), n, 1);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
 // Reads a snapshot back into a particle set allocated with the physics' fields.

@@ -21,7 +21,8 @@ inline void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& en
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
-    out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n<Domain>\n"
+    out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf "
+           "Version=\"2.0\">\n<Domain>\n"
         << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const auto& e : entries) {
       char t[64];
@@ -45,7 +46,8 @@ inline void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& en
     out << "</Grid>\n</Domain>\n</Xdmf>\n";
     if (!out) throw std::runtime_error("cannot write " + tmp);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
 }  // namespace ksph

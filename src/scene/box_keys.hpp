@@ -10,7 +10,8 @@
 namespace ksph {
 
 template <int Dim>
-std::array<double, Dim> read_axes(SceneDoc& doc, const std::string& key, const std::array<double, Dim>& fallback) {
+std::array<double, Dim> read_axes(SceneDoc& doc, const std::string& key,
+                                  const std::array<double, Dim>& fallback) {
   std::vector<double> def(fallback.begin(), fallback.end());
   const auto v = doc.get_doubles(key, def);
   std::array<double, Dim> out{};
@@ -34,9 +35,12 @@ Box<Dim> read_box(SceneDoc& doc, const std::array<double, Dim>& lo, const std::a
     doc.fail_value("box.boundary", "one boundary or one per axis; count given", b.size());
   Box<Dim> box;
   for (int d = 0; d < Dim; ++d) {
-    if (!(h[d] > l[d])) doc.fail_value("box.hi", "hi > lo on every axis (box extent > 0); extent", h[d] - l[d]);
+    if (!(h[d] > l[d]))
+      doc.fail_value("box.hi", "hi > lo on every axis (box extent > 0); extent", h[d] - l[d]);
     if (b[d] != "periodic" && b[d] != "wall" && b[d] != "open")
-      throw SceneError(doc.where("box.boundary", nullptr) + "key 'box.boundary': expected \"periodic\", \"wall\" or \"open\", got \"" + b[d] + "\"");
+      throw SceneError(doc.where("box.boundary", nullptr) +
+                       "key 'box.boundary': expected \"periodic\", \"wall\" or \"open\", got \"" + b[d] +
+                       "\"");
     box.lo[d] = l[d];
     box.extent[d] = h[d] - l[d];
     box.periodic[d] = b[d] == "periodic";

@@ -30,15 +30,21 @@ struct SceneKind {
 
   template <int Dim>
   Generator<Dim> generator() const {
-    if constexpr (Dim == 1) return gen1;
-    else if constexpr (Dim == 2) return gen2;
-    else return gen3;
+    if constexpr (Dim == 1)
+      return gen1;
+    else if constexpr (Dim == 2)
+      return gen2;
+    else
+      return gen3;
   }
   template <int Dim>
   Analysis<Dim> analysis() const {
-    if constexpr (Dim == 1) return ana1;
-    else if constexpr (Dim == 2) return ana2;
-    else return ana3;
+    if constexpr (Dim == 1)
+      return ana1;
+    else if constexpr (Dim == 2)
+      return ana2;
+    else
+      return ana3;
   }
 };
 
@@ -51,15 +57,16 @@ inline const std::vector<SceneKind>& scene_kinds() {
        KSPH_GEN(generate_shock_tube), KSPH_GEN(analyze_shock_tube)},
       {"kelvin_helmholtz", "2D shear layer: the seed's sharp variant or McNally et al. (2012)",
        KSPH_GEN(generate_kelvin_helmholtz), KSPH_NO_ANALYSIS},
-      {"gresho_vortex", "2D steady Gresho-Chan vortex, L1 of v_phi vs the initial state", KSPH_GEN(generate_gresho),
-       KSPH_GEN(analyze_gresho)},
+      {"gresho_vortex", "2D steady Gresho-Chan vortex, L1 of v_phi vs the initial state",
+       KSPH_GEN(generate_gresho), KSPH_GEN(analyze_gresho)},
       {"sedov_blast", "2D/3D point explosion, shock radius vs Sedov-Taylor", KSPH_GEN(generate_sedov),
        KSPH_GEN(analyze_sedov)},
-      {"noh", "2D/3D Noh implosion, density vs the exact solution", KSPH_GEN(generate_noh), KSPH_GEN(analyze_noh)},
+      {"noh", "2D/3D Noh implosion, density vs the exact solution", KSPH_GEN(generate_noh),
+       KSPH_GEN(analyze_noh)},
       {"equilibrium_gas", "periodic box with Maxwell-distributed velocities (the seed's fig. 3)",
        KSPH_GEN(generate_equilibrium_gas), KSPH_NO_ANALYSIS},
-      {"square_test", "2D dense square in pressure equilibrium (must stay square)", KSPH_GEN(generate_square_test),
-       KSPH_NO_ANALYSIS},
+      {"square_test", "2D dense square in pressure equilibrium (must stay square)",
+       KSPH_GEN(generate_square_test), KSPH_NO_ANALYSIS},
   };
   return kinds;
 }
@@ -72,8 +79,8 @@ inline const SceneKind& find_scene_kind(SceneDoc& doc, const std::string& kind) 
     if (kind == k.name) return k;
   std::string names;
   for (const auto& k : scene_kinds()) names += std::string(names.empty() ? "" : ", ") + k.name;
-  throw SceneError(doc.where("scene.kind", nullptr) + "key 'scene.kind': unknown kind '" + kind + "' (known: " +
-                   names + ")");
+  throw SceneError(doc.where("scene.kind", nullptr) + "key 'scene.kind': unknown kind '" + kind +
+                   "' (known: " + names + ")");
 }
 
 }  // namespace ksph

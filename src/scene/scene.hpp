@@ -32,15 +32,19 @@ inline KernelType parse_kernel(const std::string& k) {
 
 inline double default_eta(KernelType k, int dim) {
   switch (k) {
-    case KernelType::Cubic: return dim == 1 ? 1.0 : 1.2;
-    case KernelType::Quintic: return 1.0;
-    default: return 1.5;
+    case KernelType::Cubic:
+      return dim == 1 ? 1.0 : 1.2;
+    case KernelType::Quintic:
+      return 1.0;
+    default:
+      return 1.5;
   }
 }
 
 inline PhysicsOptions read_physics(SceneDoc& doc, int dim) {
   PhysicsOptions o;
-  const std::string form = doc.get_choice("physics.formulation", "energy", {"energy", "entropy", "isothermal"});
+  const std::string form =
+      doc.get_choice("physics.formulation", "energy", {"energy", "entropy", "isothermal"});
   o.formulation = form == "energy" ? Formulation::Energy
                                    : (form == "entropy" ? Formulation::Entropy : Formulation::Isothermal);
   if (o.formulation == Formulation::Isothermal) {
@@ -66,17 +70,18 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim) {
   o.accel_factor = doc.get_double_in("physics.accel_factor", 0.25, 0.0, 1e300);
   o.fixed_dt = doc.get_double_in("physics.dt", 0.0, 0.0, 1e300, true);
   o.gradient = doc.get_choice("physics.gradient", "kernel", {"kernel", "iad"}) == "iad" ? Gradient::IAD
-                                                                                      : Gradient::Kernel;
+                                                                                        : Gradient::Kernel;
 
-  const std::string visc = doc.get_choice("physics.viscosity.form", "signal_velocity",
-                                          {"signal_velocity", "classic", "none"});
-  o.viscosity = visc == "none" ? Viscosity::None
-                               : (visc == "classic" ? Viscosity::Classic : Viscosity::SignalVelocity);
+  const std::string visc =
+      doc.get_choice("physics.viscosity.form", "signal_velocity", {"signal_velocity", "classic", "none"});
+  o.viscosity =
+      visc == "none" ? Viscosity::None : (visc == "classic" ? Viscosity::Classic : Viscosity::SignalVelocity);
   if (o.viscosity != Viscosity::None) {
     o.alpha = doc.get_double_in("physics.viscosity.alpha", 1.0, 0.0, 1e300, true);
     o.beta = doc.get_double_in("physics.viscosity.beta", 2.0, 0.0, 1e300, true);
     o.balsara = doc.get_bool("physics.viscosity.balsara", false);
-    const std::string sw = doc.get_choice("physics.viscosity.switch", o.viscosity == Viscosity::Classic ? "none" : "morris_monaghan",
+    const std::string sw = doc.get_choice("physics.viscosity.switch",
+                                          o.viscosity == Viscosity::Classic ? "none" : "morris_monaghan",
                                           {"morris_monaghan", "none"});
     o.viscosity_switch = sw == "none" ? ViscositySwitch::None : ViscositySwitch::MorrisMonaghan;
     if (o.viscosity_switch != ViscositySwitch::None) {
@@ -113,7 +118,8 @@ inline Scene read_scene(SceneDoc& doc, const std::string& default_name) {
   if (doc.has("time.output_times")) {
     s.output_times = doc.get_doubles("time.output_times", {});
     for (std::size_t k = 0; k < s.output_times.size(); ++k)
-      if (!(s.output_times[k] > 0 && s.output_times[k] <= s.t_end) || (k && s.output_times[k] <= s.output_times[k - 1]))
+      if (!(s.output_times[k] > 0 && s.output_times[k] <= s.t_end) ||
+          (k && s.output_times[k] <= s.output_times[k - 1]))
         doc.fail_value("time.output_times", "increasing times in (0, time.end]", s.output_times[k]);
     if (s.output_times.empty() || s.output_times.back() < s.t_end) s.output_times.push_back(s.t_end);
   } else {

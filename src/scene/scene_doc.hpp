@@ -87,7 +87,8 @@ class SceneDoc {
     return get_double(key, 0.0);
   }
   // A number with lo < x (or lo <= x when inclusive) and x < hi.
-  double get_double_in(const std::string& key, double fallback, double lo, double hi, bool inclusive_lo = false) {
+  double get_double_in(const std::string& key, double fallback, double lo, double hi,
+                       bool inclusive_lo = false) {
     const double x = get_double(key, fallback);
     const bool ok = (inclusive_lo ? x >= lo : x > lo) && x < hi && x == x;
     if (!ok) {
@@ -206,9 +207,8 @@ class SceneDoc {
       const std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (known_.count(path)) continue;
       if (v.is_table()) {
-        const bool any_known_below = std::any_of(known_.begin(), known_.end(), [&](const std::string& s) {
-          return s.rfind(path + ".", 0) == 0;
-        });
+        const bool any_known_below = std::any_of(
+            known_.begin(), known_.end(), [&](const std::string& s) { return s.rfind(path + ".", 0) == 0; });
         if (any_known_below) {
           check_table(*v.as_table(), path);
           continue;
@@ -219,8 +219,8 @@ class SceneDoc {
       const toml::node* n = &v;
       const int line = k.source().begin.line > 0 ? static_cast<int>(k.source().begin.line)
                                                  : static_cast<int>(n->source().begin.line);
-      const std::string loc = overridden_.count(path) ? file_ + ": (--set) "
-                                                      : file_ + ":" + std::to_string(line) + ": ";
+      const std::string loc =
+          overridden_.count(path) ? file_ + ": (--set) " : file_ + ":" + std::to_string(line) + ": ";
       throw SceneError(loc + "unknown key '" + path + "'" + suggestion(path, names));
     }
   }

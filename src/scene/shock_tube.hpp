@@ -14,10 +14,10 @@ namespace ksph {
 struct ShockTubeSetup {
   GasState left{1.0, 0.0, 1.0}, right{0.125, 0.0, 0.1};
   double x_lo = 0.0, x_hi = 1.0, x0 = 0.5;
-  int n_left = 400;       // particles along x on the left (1D: in total on the left)
-  double width = 0.0;     // 2D/3D: cross-section side; 0 picks a few right-hand spacings
-  double eta = 1.2;       // initial h = eta (m/rho)^(1/d)
-  bool periodic = false;  // periodic along x (a second interface at the ends), else walls
+  int n_left = 400;            // particles along x on the left (1D: in total on the left)
+  double width = 0.0;          // 2D/3D: cross-section side; 0 picks a few right-hand spacings
+  double eta = 1.2;            // initial h = eta (m/rho)^(1/d)
+  bool periodic = false;       // periodic along x (a second interface at the ends), else walls
   bool equal_spacing = false;  // same lattice both sides, masses differ (huge contrasts: LeBlanc)
 };
 

@@ -35,7 +35,8 @@ class Simulation {
   // Continues from a saved state: `ps` holds every attribute of the physics as
   // it was at the end of step `steps` (a snapshot), so nothing is recomputed
   // and the run continues bitwise as if it had never stopped.
-  Simulation(Particles ps, const Box<Dim>& box, const PhysicsOptions& opt, double t, long steps, double last_dt)
+  Simulation(Particles ps, const Box<Dim>& box, const PhysicsOptions& opt, double t, long steps,
+             double last_dt)
       : box_(box), opt_(opt), ps_(std::move(ps)), t_(t), last_dt_(last_dt), steps_(steps) {
     opt_.validate();
     box_.validate();

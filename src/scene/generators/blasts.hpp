@@ -32,9 +32,8 @@ InitialConditions<Dim> generate_sedov(SceneDoc& doc, const Scene& scene) {
   const double gamma = scene.physics.gamma;
   InitialConditions<Dim> ic;
   ic.box = box;
-  for_each_lattice_point<Dim>(box, n, [&](const std::array<double, Dim>& x) {
-    ic.add(x, {}, rho0 * cell, rho0, P0, h);
-  });
+  for_each_lattice_point<Dim>(
+      box, n, [&](const std::array<double, Dim>& x) { ic.add(x, {}, rho0 * cell, rho0, P0, h); });
   // deposit E with Gaussian-like weights over the particles within 2h of the centre
   std::vector<double> w(ic.size(), 0.0);
   double wsum = 0;

@@ -34,8 +34,8 @@ InitialConditions<Dim> generate_gresho(SceneDoc& doc, const Scene& scene) {
     for_each_lattice_point<2>(box, n, [&](const std::array<double, 2>& x) {
       const double dx = x[0] - 0.5, dy = x[1] - 0.5, r = std::hypot(dx, dy);
       const double vp = gresho_vphi(r);
-      const std::array<double, 2> v = r > 0 ? std::array<double, 2>{-vp * dy / r, vp * dx / r}
-                                            : std::array<double, 2>{0.0, 0.0};
+      const std::array<double, 2> v =
+          r > 0 ? std::array<double, 2>{-vp * dy / r, vp * dx / r} : std::array<double, 2>{0.0, 0.0};
       ic.add(x, v, cell, 1.0, gresho_pressure(r), eta * std::sqrt(cell));
     });
     return ic;

@@ -21,7 +21,9 @@ InitialConditions<Dim> generate_kelvin_helmholtz(SceneDoc& doc, const Scene& sce
   } else {
     const std::string variant = doc.get_choice("initial.variant", "mcnally", {"mcnally", "seed"});
     const bool seed = variant == "seed";
-    const Box<2> box = read_box<2>(doc, {0.0, 0.0}, {1.0, 1.0}, seed ? std::vector<std::string>{"periodic", "wall"} : std::vector<std::string>{"periodic"});
+    const Box<2> box = read_box<2>(
+        doc, {0.0, 0.0}, {1.0, 1.0},
+        seed ? std::vector<std::string>{"periodic", "wall"} : std::vector<std::string>{"periodic"});
     const double n = static_cast<double>(doc.get_int("initial.n", seed ? 100 : 64, 1));
     const double P = doc.get_double_in("initial.P", 2.5, 0.0, 1e300);
     const double cell = lattice_cell_volume<2>(box, n);
@@ -45,10 +47,14 @@ InitialConditions<Dim> generate_kelvin_helmholtz(SceneDoc& doc, const Scene& sce
       for_each_lattice_point<2>(box, n, [&](const std::array<double, 2>& x) {
         const double y = (x[1] - box.lo[1]) / box.extent[1];
         double rho, vx;
-        if (y < 0.25) rho = rho1 - rm * std::exp((y - 0.25) / L), vx = U1 - um * std::exp((y - 0.25) / L);
-        else if (y < 0.5) rho = rho2 + rm * std::exp((0.25 - y) / L), vx = U2 + um * std::exp((0.25 - y) / L);
-        else if (y < 0.75) rho = rho2 + rm * std::exp((y - 0.75) / L), vx = U2 + um * std::exp((y - 0.75) / L);
-        else rho = rho1 - rm * std::exp((0.75 - y) / L), vx = U1 - um * std::exp((0.75 - y) / L);
+        if (y < 0.25)
+          rho = rho1 - rm * std::exp((y - 0.25) / L), vx = U1 - um * std::exp((y - 0.25) / L);
+        else if (y < 0.5)
+          rho = rho2 + rm * std::exp((0.25 - y) / L), vx = U2 + um * std::exp((0.25 - y) / L);
+        else if (y < 0.75)
+          rho = rho2 + rm * std::exp((y - 0.75) / L), vx = U2 + um * std::exp((y - 0.75) / L);
+        else
+          rho = rho1 - rm * std::exp((0.75 - y) / L), vx = U1 - um * std::exp((0.75 - y) / L);
         const double vy = amp * std::sin(4.0 * M_PI * (x[0] - box.lo[0]) / box.extent[0]);
         ic.add(x, {vx, vy}, rho * cell, rho, P, eta * std::sqrt(cell));
       });

@@ -33,7 +33,8 @@ void for_each_lattice_point(const Box<Dim>& box, double per_unit_length,
 template <int Dim>
 double lattice_cell_volume(const Box<Dim>& box, double per_unit_length) {
   double v = 1;
-  for (int d = 0; d < Dim; ++d) v *= box.extent[d] / std::max(1.0, std::round(box.extent[d] * per_unit_length));
+  for (int d = 0; d < Dim; ++d)
+    v *= box.extent[d] / std::max(1.0, std::round(box.extent[d] * per_unit_length));
   return v;
 }
 

@@ -1,0 +1,252 @@
+#!/usr/bin/env python3
+"""End-to-end tests of the ksph program: scene validation, output layout
+(HDF5 snapshots, XDMF, diagnostics.csv, summary.json), bitwise restart
+(also after kill -9), every shipped scene at a small size, and the two real
+clients (ParaView's pvbatch, yt) when they are installed.
+
+    test_cli.py KSPH_BINARY INPUTS_DIR [TEST_NAME]
+"""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+
+import h5py
+import numpy as np
+
+KSPH, INPUTS = sys.argv[1], sys.argv[2]
+ONLY = sys.argv[3] if len(sys.argv) > 3 else None
+FAILURES = []
+
+
+def ksph(*args, cwd=None):
+    return subprocess.run([KSPH, *args, "--kokkos-threads=2"], cwd=cwd, capture_output=True, text=True, timeout=600)
+
+
+def expect(cond, msg):
+    if not cond:
+        FAILURES.append(msg)
+        print("FAIL:", msg)
+
+
+def test_check_every_shipped_scene(tmp):
+    for f in sorted(os.listdir(INPUTS)):
+        r = ksph("check", os.path.join(INPUTS, f), cwd=tmp)
+        expect(r.returncode == 0, f"ksph check {f}: rc {r.returncode}: {r.stderr}")
+        expect(": ok:" in r.stdout, f"ksph check {f} says ok: {r.stdout}")
+    expect(not os.path.exists(os.path.join(tmp, "runs")), "ksph check writes nothing")
+
+
+def test_bad_input_is_one_clear_line_and_no_output(tmp):
+    bad = os.path.join(tmp, "bad.toml")
+    src = open(os.path.join(INPUTS, "sod_1d.toml")).read()
+    cases = {
+        "typo": (src.replace("gamma = 1.4", "gama = 1.4"), "did you mean 'physics.gamma'"),
+        "type": (src.replace("n_left = 400", 'n_left = "many"'), "expected an integer"),
+        "gamma": (src.replace("gamma = 1.4", "gamma = 0.9"), "expected a number > 1"),
+        "truncated": (src[: src.index("right")] + "right = { rho = 0.1", "TOML syntax error"),
+        "junk": (None, "not a text file"),
+    }
+    for name, (text, want) in cases.items():
+        if text is None:
+            open(bad, "wb").write(bytes(range(256)))
+        else:
+            open(bad, "w").write(text)
+        out = os.path.join(tmp, "out_" + name)
+        r = ksph("run", bad, "--out", out, cwd=tmp)
+        expect(r.returncode == 2, f"{name}: exit code 2, got {r.returncode}")
+        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        expect(len(lines) == 1 and lines[0].startswith("ksph: error: ") and want in lines[0],
+               f"{name}: one line naming the problem ({want}), got {r.stderr!r}")
+        expect(bad in r.stderr, f"{name}: the error names the file: {r.stderr!r}")
+        expect(not os.path.exists(out), f"{name}: nothing is written for a bad scene")
+    r = ksph("run", os.path.join(INPUTS, "sod_1d.toml"), "--out", "/proc/ksph-not-writable", cwd=tmp)
+    expect(r.returncode == 2 and "not writable" in r.stderr, f"unwritable output folder: {r.stderr!r}")
+
+
+def run_small_sod(tmp, out, *extra):
+    return ksph("run", os.path.join(INPUTS, "sod_1d.toml"), "--out", out, "--set", "initial.n_left=100", *extra,
+                cwd=tmp)
+
+
+def test_snapshot_layout(tmp):
+    out = os.path.join(tmp, "sod")
+    r = run_small_sod(tmp, out)
+    expect(r.returncode == 0, f"sod run: {r.stderr}")
+    snaps = sorted(f for f in os.listdir(out) if f.startswith("snapshot_"))
+    expect(snaps == [f"snapshot_{k:04d}.h5" for k in range(5)], f"5 snapshots: {snaps}")
+    with h5py.File(os.path.join(out, "snapshot_0004.h5"), "r") as f:
+        h = f["Header"].attrs
+        n = int(h["NumPart_Total"][0])
+        expect(n == 113, f"113 particles, got {n}")
+        expect(abs(h["Time"][0] - 0.2) < 1e-14, "Time")
+        expect(list(h["BoxSize"]) == [1.0, 1.0, 1.0] and h["Dimension"][0] == 1, "BoxSize and Dimension")
+        expect(len(h["NumPart_ThisFile"]) == 6 and list(h["NumPart_ThisFile"][1:]) == [0] * 5, "NumPart_ThisFile")
+        expect(list(h["MassTable"]) == [0.0] * 6, "MassTable")
+        expect(h["NumFilesPerSnapshot"][0] == 1 and h["Redshift"][0] == 0.0, "NumFilesPerSnapshot, Redshift")
+        expect("kind = \"shock_tube\"" in h["Scene"].decode() if isinstance(h["Scene"], bytes) else
+               "kind = \"shock_tube\"" in str(h["Scene"]), "the scene text is in the snapshot")
+        p = f["PartType0"]
+        for name in ["Coordinates", "Velocities"]:
+            expect(p[name].shape == (n, 3), f"{name} is N x 3")
+        expect(np.all(p["Coordinates"][:, 1:] == 0.0), "zeros in unused dimensions")
+        for name in ["Masses", "Density", "InternalEnergy", "Pressure", "SmoothingLength", "ViscosityAlpha"]:
+            expect(name in p and p[name].shape == (n,), f"{name} present, N")
+        expect("Entropy" not in p, "an energy-formulation run has no Entropy field")
+        expect(p["ParticleIDs"].dtype == np.uint64 and len(set(p["ParticleIDs"][:])) == n, "unique uint64 ids")
+        rho, u, P = p["Density"][:], p["InternalEnergy"][:], p["Pressure"][:]
+        expect(np.allclose(P, 0.4 * rho * u, rtol=1e-12), "P = (gamma-1) rho u in the snapshot")
+    root = ET.parse(os.path.join(out, "snapshots.xmf")).getroot()
+    grids = root.findall(".//Grid[@GridType='Uniform']")
+    expect(len(grids) == 5, f"snapshots.xmf lists 5 snapshots, got {len(grids)}")
+    times = [float(g.find("Time").get("Value")) for g in grids]
+    expect(np.allclose(times, [0.0, 0.05, 0.1, 0.15, 0.2], rtol=0, atol=1e-15), f"xmf times {times}")
+    names = {a.get("Name") for a in grids[0].findall("Attribute")}
+    expect({"Density", "Pressure", "Velocities", "InternalEnergy", "SmoothingLength"} <= names, f"xmf fields {names}")
+    header = open(os.path.join(out, "diagnostics.csv")).readline().strip().split(",")
+    for col in ["time", "dt", "kinetic", "thermal", "total", "momentum_x", "mass", "h_min", "h_max",
+                "neighbors_min", "neighbors_max", "h_unconverged"]:
+        expect(col in header, f"diagnostics.csv has {col}")
+    s = json.load(open(os.path.join(out, "summary.json")))
+    for key in ["scene", "dimension", "particles", "steps", "wall_seconds", "particle_steps_per_second", "backend",
+                "threads", "active_terms", "bytes_per_particle", "conservation", "errors"]:
+        expect(key in s, f"summary.json has {key}")
+    expect(0 < s["errors"]["L1_rho"] < 0.02, f"summary L1_rho {s['errors'].get('L1_rho')}")
+    expect(not [f for f in os.listdir(out) if f.endswith(".tmp")], "no temporary files left")
+
+
+def datasets(path):
+    with h5py.File(path, "r") as f:
+        return {k: f["PartType0"][k][:] for k in f["PartType0"]}, f["Header"].attrs["Time"][0]
+
+
+def expect_bitwise_equal(a, b, what):
+    da, ta = datasets(a)
+    db, tb = datasets(b)
+    expect(ta == tb, f"{what}: same time {ta} vs {tb}")
+    expect(set(da) == set(db), f"{what}: same datasets")
+    for k in da:
+        expect(da[k].shape == db[k].shape and np.array_equal(da[k].view(np.uint8), db[k].view(np.uint8)),
+               f"{what}: {k} bitwise equal")
+
+
+def test_restart_is_bitwise(tmp):
+    args = ["--set", "time.snapshots=12"]
+    scene = os.path.join(INPUTS, "sod_2d.toml")
+    full = os.path.join(tmp, "full")
+    r = ksph("run", scene, "--out", full, *args, cwd=tmp)
+    expect(r.returncode == 0, f"full run: {r.stderr}")
+    final = os.path.join(full, "snapshot_0012.h5")
+    # restart from a snapshot in the middle, into another folder
+    mid = os.path.join(tmp, "mid")
+    os.makedirs(mid)
+    for k in range(6):
+        shutil.copy(os.path.join(full, f"snapshot_{k:04d}.h5"), mid)
+    r = ksph("run", "--restart", os.path.join(mid, "snapshot_0005.h5"), cwd=tmp)
+    expect(r.returncode == 0, f"restart run: {r.stderr}")
+    expect_bitwise_equal(final, os.path.join(mid, "snapshot_0012.h5"), "restart from snapshot 5")
+    # kill -9 mid-run, then restart from the newest snapshot on disk
+    killed = os.path.join(tmp, "killed")
+    p = subprocess.Popen([KSPH, "run", scene, "--out", killed, *args, "--kokkos-threads=2"], cwd=tmp,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and not os.path.exists(os.path.join(killed, "snapshot_0003.h5")):
+        time.sleep(0.002)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    snaps = sorted(f for f in os.listdir(killed) if f.startswith("snapshot_") and f.endswith(".h5"))
+    for f in snaps:
+        with h5py.File(os.path.join(killed, f), "r") as h:  # no truncated file under a final name
+            expect("PartType0" in h, f"{f} is complete")
+    expect(len(snaps) < 13, f"the run was killed before its end ({len(snaps)} snapshots)")
+    r = ksph("run", "--restart", os.path.join(killed, snaps[-1]), cwd=tmp)
+    expect(r.returncode == 0, f"restart after kill -9: {r.stderr}")
+    expect_bitwise_equal(final, os.path.join(killed, "snapshot_0012.h5"), "restart after kill -9")
+    grids = ET.parse(os.path.join(killed, "snapshots.xmf")).getroot().findall(".//Grid[@GridType='Uniform']")
+    expect(len(grids) == 13, f"the restarted series lists all 13 snapshots, got {len(grids)}")
+
+
+SMALL = {  # each shipped scene at a size that runs in seconds
+    "default.toml": ["--set", "initial.n=40", "--set", "time.end=0.05", "--set", "physics.h=0.025"],
+    "kelvin_helmholtz_2d_seed.toml": ["--set", "initial.n=40", "--set", "time.end=0.05", "--set", "physics.h=0.025"],
+    "kelvin_helmholtz_2d.toml": ["--set", "initial.n=32", "--set", "time.end=0.1"],
+    "equilibrium_gas_2d.toml": ["--set", "initial.n=24", "--set", "time.end=0.1"],
+    "gresho_vortex_2d.toml": ["--set", "initial.n=32", "--set", "time.end=0.1"],
+    "leblanc_1d.toml": ["--set", "initial.n_left=150", "--set", "time.end=0.5"],
+    "noh_2d.toml": ["--set", "initial.n=16", "--set", "time.end=0.1"],
+    "noh_3d.toml": ["--set", "initial.n=6", "--set", "time.end=0.1"],
+    "sedov_blast_2d.toml": ["--set", "initial.n=32", "--set", "time.end=0.02"],
+    "sedov_blast_3d.toml": ["--set", "initial.n=12", "--set", "time.end=0.02"],
+    "seed_shock_tube.toml": [],
+    "sod_1d.toml": [],
+    "sod_1d_swift.toml": [],
+    "sod_2d.toml": ["--set", "initial.n_left=50"],
+    "sod_3d.toml": ["--set", "initial.n_left=20"],
+    "square_test_2d.toml": ["--set", "initial.n=16", "--set", "time.end=0.1"],
+    "toro123_1d.toml": [],
+}
+
+
+def test_every_shipped_scene_runs(tmp):
+    shipped = sorted(os.listdir(INPUTS))
+    expect(sorted(SMALL) == shipped, f"every shipped scene has a small-size run here: {shipped}")
+    for f in shipped:
+        out = os.path.join(tmp, "scene_" + f)
+        r = ksph("run", os.path.join(INPUTS, f), "--out", out, *SMALL.get(f, []), cwd=tmp)
+        expect(r.returncode == 0, f"{f}: rc {r.returncode}: {r.stderr[-500:]}")
+        if r.returncode == 0:
+            s = json.load(open(os.path.join(out, "summary.json")))
+            expect(s["steps"] > 0 and s["conservation"]["mass_final"] == s["conservation"]["mass_initial"],
+                   f"{f}: ran and kept its mass")
+            expect(s["conservation"]["max_unconverged_h"] == 0, f"{f}: h converged everywhere")
+
+
+def test_paraview_and_yt_open_the_output(tmp):
+    out = os.path.join(tmp, "clients")
+    r = run_small_sod(tmp, out)
+    expect(r.returncode == 0, "run for the clients")
+    pvbatch = shutil.which("pvbatch")
+    if pvbatch:
+        script = os.path.join(tmp, "pv.py")
+        open(script, "w").write(
+            "from paraview.simple import *\n"
+            f"r = XDMFReader(FileNames=['{out}/snapshots.xmf'])\n"
+            "r.UpdatePipelineInformation()\n"
+            "print('TIMES', len(r.TimestepValues))\n"
+            "r.UpdatePipeline(0.2)\n"
+            "print('ARRAYS', sorted(r.PointData.keys()))\n")
+        p = subprocess.run([pvbatch, script], capture_output=True, text=True, timeout=300)
+        expect("TIMES 5" in p.stdout and "Density" in p.stdout, f"pvbatch reads the series: {p.stdout} {p.stderr[-300:]}")
+    else:
+        print("skipped: pvbatch not installed (apt-get install paraview)")
+    try:
+        import yt  # noqa: F401
+        ds = yt.load(os.path.join(out, "snapshot_0004.h5"), bounding_box=[[0, 1], [0, 1], [0, 1]])
+        dens = ds.all_data()[("PartType0", "Density")]
+        expect(len(dens) == 113, "yt reads the density of every particle")
+    except ImportError:
+        print("skipped: yt not installed (apt-get install python3-yt)")
+
+
+TESTS = [test_check_every_shipped_scene, test_bad_input_is_one_clear_line_and_no_output, test_snapshot_layout,
+         test_restart_is_bitwise, test_every_shipped_scene_runs, test_paraview_and_yt_open_the_output]
+
+if __name__ == "__main__":
+    ran = 0
+    for t in TESTS:
+        if ONLY and t.__name__ != ONLY:
+            continue
+        before = len(FAILURES)
+        with tempfile.TemporaryDirectory() as tmp:
+            t(tmp)
+        ran += 1
+        print(("ok  " if len(FAILURES) == before else "FAIL") + " " + t.__name__)
+    if ran == 0:
+        print("no test named", ONLY)
+        sys.exit(1)
+    sys.exit(1 if FAILURES else 0)
