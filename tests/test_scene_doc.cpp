@@ -60,37 +60,40 @@ void expect_error(const std::string& err, const std::string& where, const std::s
 TEST(SceneValidation, TheReferenceSceneIsValid) { EXPECT_EQ(check(kSod), ""); }
 
 TEST(SceneValidation, TypoIsAnUnknownKeyWithSuggestion) {
-  expect_error(check(replace(kSod, "gamma = 1.4", "gama = 1.4")), "test.toml:12:",
-               "unknown key 'physics.gama'; did you mean 'physics.gamma'?");
-  expect_error(check(replace(kSod, "n_left = 100", "nleft = 100")), "test.toml:9:", "did you mean 'initial.n_left'");
-  expect_error(check(kSod + std::string("\n[outptu]\ndir = \"x\"\n")), "test.toml:17:", "unknown key 'outptu'");
+  expect_error(check(replace(kSod, "gamma = 1.4", "gama = 1.4")),
+               "test.toml:12:", "unknown key 'physics.gama'; did you mean 'physics.gamma'?");
+  expect_error(check(replace(kSod, "n_left = 100", "nleft = 100")),
+               "test.toml:9:", "did you mean 'initial.n_left'");
+  expect_error(check(kSod + std::string("\n[outptu]\ndir = \"x\"\n")),
+               "test.toml:17:", "unknown key 'outptu'");
 }
 
 TEST(SceneValidation, WrongTypes) {
-  expect_error(check(replace(kSod, "gamma = 1.4", "gamma = \"1.4\"")), "test.toml:12:",
-               "key 'physics.gamma': expected a number, got string");
-  expect_error(check(replace(kSod, "n_left = 100", "n_left = 100.5")), "test.toml:9:",
-               "key 'initial.n_left': expected an integer");
-  expect_error(check(replace(kSod, "dimension = 1", "dimension = true")), "test.toml:4:",
-               "key 'scene.dimension': expected an integer");
+  expect_error(check(replace(kSod, "gamma = 1.4", "gamma = \"1.4\"")),
+               "test.toml:12:", "key 'physics.gamma': expected a number, got string");
+  expect_error(check(replace(kSod, "n_left = 100", "n_left = 100.5")),
+               "test.toml:9:", "key 'initial.n_left': expected an integer");
+  expect_error(check(replace(kSod, "dimension = 1", "dimension = true")),
+               "test.toml:4:", "key 'scene.dimension': expected an integer");
   expect_error(check(replace(kSod, "kind = \"shock_tube\"", "kind = \"shock\"")), "test.toml",
                "unknown kind 'shock'");
 }
 
 TEST(SceneValidation, ImpossibleValues) {
-  expect_error(check(replace(kSod, "gamma = 1.4", "gamma = 1.0")), "test.toml:12:",
-               "key 'physics.gamma': expected a number > 1");
-  expect_error(check(replace(kSod, "rho = 0.125", "rho = -0.125")), "test.toml:8:",
-               "key 'initial.right.rho': expected a number > 0");
+  expect_error(check(replace(kSod, "gamma = 1.4", "gamma = 1.0")),
+               "test.toml:12:", "key 'physics.gamma': expected a number > 1");
+  expect_error(check(replace(kSod, "rho = 0.125", "rho = -0.125")),
+               "test.toml:8:", "key 'initial.right.rho': expected a number > 0");
   expect_error(check(replace(kSod, "P = 1.0", "P = -1.0")), "test.toml:7:", "key 'initial.left.P'");
-  expect_error(check(replace(kSod, "n_left = 100", "n_left = 0")), "test.toml:9:",
-               "key 'initial.n_left': expected an integer >= 1");
+  expect_error(check(replace(kSod, "n_left = 100", "n_left = 0")),
+               "test.toml:9:", "key 'initial.n_left': expected an integer >= 1");
   expect_error(check(replace(kSod, "end = 0.2", "end = 0.0")), "test.toml:15:", "key 'time.end'");
   expect_error(check(replace(kSod, "end = 0.2", "end = -1")), "test.toml:15:", "key 'time.end'");
   expect_error(check(replace(kSod, "n_left = 100", "n_left = 100\nx_range = [1.0, 1.0]")), "test.toml",
                "key 'initial.x_range'");
-  expect_error(check(replace(kSod, "[time]", "[physics.viscosity]\nalpha_min = 0.5\nalpha_max = 0.2\n[time]")),
-               "test.toml", "key 'physics.viscosity.alpha_max'");
+  expect_error(
+      check(replace(kSod, "[time]", "[physics.viscosity]\nalpha_min = 0.5\nalpha_max = 0.2\n[time]")),
+      "test.toml", "key 'physics.viscosity.alpha_max'");
 }
 
 TEST(SceneValidation, BoxExtentMustBePositive) {
@@ -112,7 +115,10 @@ TEST(SceneValidation, SyntaxErrorsTruncatedFilesAndJunk) {
   expect_error(check("[scene]\nkind = \"shock_tube\n"), "test.toml:2:", "TOML syntax error");
   const std::string sod(kSod);
   expect_error(check(sod.substr(0, sod.find("P = 0.1") + 3)), "test.toml:8:", "TOML syntax error");
-  expect_error(check(std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10)), "test.toml", "not a text file");
+  expect_error(check(std::string("\x7f"
+                                 "ELF\x02\x01\x01\0\0\0",
+                                 10)),
+               "test.toml", "not a text file");
   expect_error(check("\xff\xfe garbage = = ="), "test.toml:1:", "TOML syntax error");
   expect_error(check(""), "test.toml", "'scene.kind' is required");
 }
@@ -126,7 +132,8 @@ TEST(SceneValidation, SetOverridesAndRejectsUnknownKeys) {
 
 TEST(SceneValidation, KeysOfInactivePhysicsAreRejected) {
   // a fixed-h scene has no h iteration: its tolerance would silently do nothing
-  const std::string fixed = replace(kSod, "gamma = 1.4", "gamma = 1.4\nsmoothing = \"fixed\"\nh = 0.01\nh_tolerance = 1e-5");
+  const std::string fixed =
+      replace(kSod, "gamma = 1.4", "gamma = 1.4\nsmoothing = \"fixed\"\nh = 0.01\nh_tolerance = 1e-5");
   expect_error(check(fixed), "test.toml:15:", "unknown key 'physics.h_tolerance'");
   expect_error(check(replace(kSod, "gamma = 1.4", "gamma = 1.4\nsmoothing = \"fixed\"")), "test.toml",
                "'physics.h' is required");
