@@ -46,8 +46,11 @@ target_link_libraries(ksph_core INTERFACE tomlplusplus::tomlplusplus HDF5::HDF5)
 set(KSPH_DEFAULT_SCENE ${CMAKE_CURRENT_SOURCE_DIR}/inputs/default.toml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${KSPH_DEFAULT_SCENE})
 file(READ ${KSPH_DEFAULT_SCENE} KSPH_DEFAULT_SCENE_TEXT)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_scene.hpp
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/default_scene.hpp.in
      "#pragma once\n// Generated from inputs/default.toml by CMake.\nnamespace ksph {\ninline constexpr const char* kDefaultSceneText = R\"ksph(${KSPH_DEFAULT_SCENE_TEXT})ksph\";\n}\n")
+# copied only when it changed, so a reconfigure does not rebuild ksph
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/default_scene.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_scene.hpp COPYONLY)
 
 add_executable(ksph src/app/main.cpp)
 target_include_directories(ksph PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
