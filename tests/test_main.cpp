@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <Kokkos_Core.hpp>
+#include <cstdlib>
 
 int main(int argc, char** argv) {
+  // Kokkos prints OpenMP binding advice on stdout unless OMP_PROC_BIND is set,
+  // which gtest_discover_tests would read as test names.
+  setenv("OMP_PROC_BIND", "false", 0);
   ::testing::InitGoogleTest(&argc, argv);
   Kokkos::ScopeGuard guard(argc, argv);
   return RUN_ALL_TESTS();

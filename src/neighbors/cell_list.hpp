@@ -77,11 +77,12 @@ class CellList {
         },
         Kokkos::Min<int>(first_bad));
     if (first_bad < n) {
-      auto xi = Kokkos::create_mirror_view(Kokkos::subview(x, first_bad, Kokkos::ALL));
-      Kokkos::deep_copy(xi, Kokkos::subview(x, first_bad, Kokkos::ALL));
+      // error path only: copy every position (a strided row cannot cross memory spaces)
+      auto hx = Kokkos::create_mirror_view(x);
+      Kokkos::deep_copy(hx, x);
       std::ostringstream msg;
       msg << "neighbour search: particle " << first_bad << " has position (";
-      for (int d = 0; d < Dim; ++d) msg << (d ? ", " : "") << xi(d);
+      for (int d = 0; d < Dim; ++d) msg << (d ? ", " : "") << hx(first_bad, d);
       msg << "), which is not a finite point inside the box [";
       for (int d = 0; d < Dim; ++d) msg << (d ? ", " : "") << g.lo[d] << ".." << g.lo[d] + g.extent[d];
       msg << "]";

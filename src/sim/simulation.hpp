@@ -278,7 +278,7 @@ class Simulation {
     for_each_neighbor("ksph::forces", cells_, ps_.position(), pair);
   }
 
- private:
+  // Largest smoothing length (public: nvcc allows no device lambda in a private member).
   double max_h() const {
     double hmax = 0.0;
     const auto h = ps_.scalar(Scalar::SmoothingLength);
@@ -287,6 +287,8 @@ class Simulation {
         KOKKOS_LAMBDA(int i, double& m) { m = math::max(m, h(i)); }, Kokkos::Max<double>(hmax));
     return hmax > 0.0 ? hmax : 1.0;
   }
+
+ private:
   // The search radius may not exceed half a periodic box.
   double max_radius() const {
     double r = std::numeric_limits<double>::max();
