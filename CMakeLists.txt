@@ -40,7 +40,17 @@ endif()
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
-target_link_libraries(ksph_core INTERFACE tomlplusplus::tomlplusplus HDF5::HDF5)
+target_link_libraries(ksph_core INTERFACE HDF5::HDF5)
+
+# Scene-file parsing: toml++ stays in this host-only library (nvcc cannot compile it).
+add_library(ksph_scene_doc STATIC src/scene/scene_doc.cpp)
+target_include_directories(ksph_scene_doc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ksph_scene_doc PRIVATE tomlplusplus::tomlplusplus)
+target_compile_features(ksph_scene_doc PUBLIC cxx_std_17)
+if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+  target_compile_options(ksph_scene_doc PRIVATE --host-only)
+endif()
+target_link_libraries(ksph_core INTERFACE ksph_scene_doc)
 
 # The default scene (`ksph run` without a file) is compiled in from inputs/.
 set(KSPH_DEFAULT_SCENE ${CMAKE_CURRENT_SOURCE_DIR}/inputs/default.toml)

@@ -42,6 +42,8 @@ foreach(t test_check_every_shipped_scene test_bad_input_is_one_clear_line_and_no
 endforeach()
 
 # Verification suite (label "verify"; `bash scripts/test.sh verify`).
-add_test(NAME verify.sod_ladder COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_ladder.py
+if(TARGET shock_tube_ladder)
+  add_test(NAME verify.sod_ladder COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_ladder.py
                                         $<TARGET_FILE:shock_tube_ladder>)
-set_tests_properties(verify.sod_ladder PROPERTIES LABELS "verify" TIMEOUT 1800 ENVIRONMENT "OMP_PROC_BIND=false")
+  set_tests_properties(verify.sod_ladder PROPERTIES LABELS "verify" TIMEOUT 1800 ENVIRONMENT "OMP_PROC_BIND=false")
+endif()

@@ -18,12 +18,24 @@ struct Config {
   static constexpr int dim = D;
 };
 
-#if defined(KOKKOS_ENABLE_SERIAL) && defined(KOKKOS_ENABLE_OPENMP)
-#define KSPH_SPACE_CONFIGS(D) Config<Kokkos::Serial, D>, Config<Kokkos::OpenMP, D>
-#elif defined(KOKKOS_ENABLE_OPENMP)
-#define KSPH_SPACE_CONFIGS(D) Config<Kokkos::OpenMP, D>
+// Every enabled execution space among Serial, OpenMP and CUDA, each once.
+#define KSPH_S(D) Config<Kokkos::Serial, D>
+#define KSPH_O(D) Config<Kokkos::OpenMP, D>
+#define KSPH_C(D) Config<Kokkos::Cuda, D>
+#if defined(KOKKOS_ENABLE_SERIAL) && defined(KOKKOS_ENABLE_OPENMP) && defined(KOKKOS_ENABLE_CUDA)
+#define KSPH_SPACE_CONFIGS(D) KSPH_S(D), KSPH_O(D), KSPH_C(D)
+#elif defined(KOKKOS_ENABLE_SERIAL) && defined(KOKKOS_ENABLE_OPENMP)
+#define KSPH_SPACE_CONFIGS(D) KSPH_S(D), KSPH_O(D)
+#elif defined(KOKKOS_ENABLE_SERIAL) && defined(KOKKOS_ENABLE_CUDA)
+#define KSPH_SPACE_CONFIGS(D) KSPH_S(D), KSPH_C(D)
+#elif defined(KOKKOS_ENABLE_OPENMP) && defined(KOKKOS_ENABLE_CUDA)
+#define KSPH_SPACE_CONFIGS(D) KSPH_O(D), KSPH_C(D)
 #elif defined(KOKKOS_ENABLE_SERIAL)
-#define KSPH_SPACE_CONFIGS(D) Config<Kokkos::Serial, D>
+#define KSPH_SPACE_CONFIGS(D) KSPH_S(D)
+#elif defined(KOKKOS_ENABLE_OPENMP)
+#define KSPH_SPACE_CONFIGS(D) KSPH_O(D)
+#elif defined(KOKKOS_ENABLE_CUDA)
+#define KSPH_SPACE_CONFIGS(D) KSPH_C(D)
 #else
 #define KSPH_SPACE_CONFIGS(D) Config<Kokkos::DefaultExecutionSpace, D>
 #endif

@@ -38,7 +38,7 @@ Box<Dim> read_box(SceneDoc& doc, const std::array<double, Dim>& lo, const std::a
     if (!(h[d] > l[d]))
       doc.fail_value("box.hi", "hi > lo on every axis (box extent > 0); extent", h[d] - l[d]);
     if (b[d] != "periodic" && b[d] != "wall" && b[d] != "open")
-      throw SceneError(doc.where("box.boundary", nullptr) +
+      throw SceneError(doc.where("box.boundary") +
                        "key 'box.boundary': expected \"periodic\", \"wall\" or \"open\", got \"" + b[d] +
                        "\"");
     box.lo[d] = l[d];

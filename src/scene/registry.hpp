@@ -79,7 +79,7 @@ inline const SceneKind& find_scene_kind(SceneDoc& doc, const std::string& kind) 
     if (kind == k.name) return k;
   std::string names;
   for (const auto& k : scene_kinds()) names += std::string(names.empty() ? "" : ", ") + k.name;
-  throw SceneError(doc.where("scene.kind", nullptr) + "key 'scene.kind': unknown kind '" + kind +
+  throw SceneError(doc.where("scene.kind") + "key 'scene.kind': unknown kind '" + kind +
                    "' (known: " + names + ")");
 }
 

@@ -3,14 +3,12 @@
 // ranges and remember every key they were asked for. After the scene is built,
 // check_all_used() rejects any key nobody asked for (a typo), suggesting the
 // nearest known key. Every error names file, line, key and what was expected.
-#include <toml++/toml.h>
-
-#include <algorithm>
-#include <fstream>
+//
+// The TOML library stays inside scene_doc.cpp (compiled host-only: nvcc's
+// front end cannot digest toml++), so this header declares only.
 #include <initializer_list>
 #include <limits>
-#include <set>
-#include <sstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,238 +18,42 @@ namespace ksph {
 
 class SceneDoc {
  public:
-  static SceneDoc from_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw SceneError(path + ": cannot open the scene file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return from_string(ss.str(), path);
-  }
+  SceneDoc();
+  static SceneDoc from_file(const std::string& path);
+  static SceneDoc from_string(const std::string& text, const std::string& name);
 
-  static SceneDoc from_string(const std::string& text, const std::string& name) {
-    SceneDoc doc;
-    doc.file_ = name;
-    doc.text_ = text;
-    if (text.find('\0') != std::string::npos)
-      throw SceneError(name + ": not a text file (it contains NUL bytes); a scene is a TOML file");
-    try {
-      doc.root_ = toml::parse(std::string_view(text), std::string_view(name));
-    } catch (const toml::parse_error& e) {
-      std::ostringstream msg;
-      msg << name << ":" << e.source().begin.line << ": TOML syntax error: " << e.description();
-      throw SceneError(msg.str());
-    }
-    return doc;
-  }
-
-  const std::string& file() const { return file_; }
-  const std::string& text() const { return text_; }
+  const std::string& file() const;
+  const std::string& text() const;
 
   // --set KEY=VALUE: VALUE is a TOML value (1.5, true, "x", [1, 2]); a bare word is taken as a string.
-  void set(const std::string& assignment) {
-    const auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw SceneError("--set " + assignment + ": expected KEY=VALUE, e.g. --set initial.n_left=800");
-    const std::string key = trim(assignment.substr(0, eq)), value = trim(assignment.substr(eq + 1));
-    toml::table parsed;
-    try {
-      parsed = toml::parse(std::string_view(key + " = " + value), std::string_view("--set"));
-    } catch (const toml::parse_error&) {
-      try {
-        parsed = toml::parse(std::string_view(key + " = \"" + value + "\""), std::string_view("--set"));
-      } catch (const toml::parse_error& e) {
-        throw SceneError("--set " + assignment + ": " + std::string(e.description()));
-      }
-    }
-    merge(root_, parsed);
-    overridden_.insert(key);
-    assignments_.push_back(assignment);
-  }
+  void set(const std::string& assignment);
   // The --set assignments applied, in order (a snapshot keeps them for restart).
-  const std::vector<std::string>& assignments() const { return assignments_; }
+  const std::vector<std::string>& assignments() const;
 
-  bool has(const std::string& key) {
-    known_.insert(key);
-    return node(key) != nullptr;
-  }
-
-  double get_double(const std::string& key, double fallback) {
-    const toml::node* n = lookup(key);
-    if (!n) return fallback;
-    if (auto v = n->value<double>()) return *v;  // integers convert
-    fail(key, *n, "a number");
-  }
-  double require_double(const std::string& key) {
-    const toml::node* n = lookup(key);
-    if (!n) missing(key, "a number");
-    return get_double(key, 0.0);
-  }
+  bool has(const std::string& key);
+  double get_double(const std::string& key, double fallback);
+  double require_double(const std::string& key);
   // A number with lo < x (or lo <= x when inclusive) and x < hi.
   double get_double_in(const std::string& key, double fallback, double lo, double hi,
-                       bool inclusive_lo = false) {
-    const double x = get_double(key, fallback);
-    const bool ok = (inclusive_lo ? x >= lo : x > lo) && x < hi && x == x;
-    if (!ok) {
-      std::ostringstream want;
-      want << "a number " << (inclusive_lo ? ">= " : "> ") << lo;
-      if (hi < 1e300) want << " and < " << hi;
-      fail_value(key, want.str(), x);
-    }
-    return x;
-  }
-  long get_int(const std::string& key, long fallback, long lo = std::numeric_limits<long>::min()) {
-    const toml::node* n = lookup(key);
-    if (!n) return fallback;
-    const auto v = n->value_exact<int64_t>();
-    if (!v) fail(key, *n, "an integer");
-    if (*v < lo) fail_value(key, "an integer >= " + std::to_string(lo), static_cast<double>(*v));
-    return static_cast<long>(*v);
-  }
-  bool get_bool(const std::string& key, bool fallback) {
-    const toml::node* n = lookup(key);
-    if (!n) return fallback;
-    if (auto v = n->value_exact<bool>()) return *v;
-    fail(key, *n, "true or false");
-  }
-  std::string get_string(const std::string& key, const std::string& fallback) {
-    const toml::node* n = lookup(key);
-    if (!n) return fallback;
-    if (auto v = n->value_exact<std::string>()) return *v;
-    fail(key, *n, "a string");
-  }
+                       bool inclusive_lo = false);
+  long get_int(const std::string& key, long fallback, long lo = std::numeric_limits<long>::min());
+  bool get_bool(const std::string& key, bool fallback);
+  std::string get_string(const std::string& key, const std::string& fallback);
   std::string get_choice(const std::string& key, const std::string& fallback,
-                         std::initializer_list<const char*> choices) {
-    const std::string v = get_string(key, fallback);
-    for (const char* c : choices)
-      if (v == c) return v;
-    std::string list;
-    for (const char* c : choices) list += std::string(list.empty() ? "" : ", ") + "\"" + c + "\"";
-    const toml::node* n = node(key);
-    throw SceneError(where(key, n) + "key '" + key + "': expected one of " + list + ", got \"" + v + "\"" +
-                     suggestion(v, choices));
-  }
-  std::vector<double> get_doubles(const std::string& key, const std::vector<double>& fallback) {
-    const toml::node* n = lookup(key);
-    if (!n) return fallback;
-    std::vector<double> out;
-    if (auto v = n->value<double>()) return {*v};
-    const toml::array* arr = n->as_array();
-    if (!arr) fail(key, *n, "a number or an array of numbers");
-    for (const auto& e : *arr) {
-      auto v = e.value<double>();
-      if (!v) fail(key, e, "an array of numbers");
-      out.push_back(*v);
-    }
-    return out;
-  }
-  std::vector<std::string> get_strings(const std::string& key, const std::vector<std::string>& fallback) {
-    const toml::node* n = lookup(key);
-    if (!n) return fallback;
-    if (auto v = n->value_exact<std::string>()) return {*v};
-    const toml::array* arr = n->as_array();
-    if (!arr) fail(key, *n, "a string or an array of strings");
-    std::vector<std::string> out;
-    for (const auto& e : *arr) {
-      auto v = e.value_exact<std::string>();
-      if (!v) fail(key, e, "an array of strings");
-      out.push_back(*v);
-    }
-    return out;
-  }
+                         std::initializer_list<const char*> choices);
+  std::vector<double> get_doubles(const std::string& key, const std::vector<double>& fallback);
+  std::vector<std::string> get_strings(const std::string& key, const std::vector<std::string>& fallback);
 
   // Rejects every key in the file that no getter asked for.
-  void check_all_used() const { check_table(root_, ""); }
+  void check_all_used() const;
 
-  [[noreturn]] void fail_value(const std::string& key, const std::string& expected, double got) const {
-    std::ostringstream msg;
-    msg << where(key, node(key)) << "key '" << key << "': expected " << expected << ", got " << got;
-    throw SceneError(msg.str());
-  }
-  std::string where(const std::string& key, const toml::node* n) const {
-    if (overridden_.count(key)) return file_ + ": (--set) ";
-    if (n && n->source().begin.line > 0) return file_ + ":" + std::to_string(n->source().begin.line) + ": ";
-    return file_ + ": ";
-  }
+  [[noreturn]] void fail_value(const std::string& key, const std::string& expected, double got) const;
+  // "file:line: " for a key ("file: (--set) " when --set gave it).
+  std::string where(const std::string& key) const;
 
  private:
-  static std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
-    return b == std::string::npos ? "" : s.substr(b, e - b + 1);
-  }
-  static void merge(toml::table& into, const toml::table& from) {
-    for (auto&& [k, v] : from) {
-      if (v.is_table() && into.contains(k) && into[k].is_table()) {
-        merge(*into[k].as_table(), *v.as_table());
-      } else {
-        into.insert_or_assign(k, v);
-      }
-    }
-  }
-  const toml::node* node(const std::string& key) const { return root_.at_path(key).node(); }
-  const toml::node* lookup(const std::string& key) {
-    known_.insert(key);
-    return node(key);
-  }
-  [[noreturn]] void fail(const std::string& key, const toml::node& n, const std::string& expected) const {
-    std::ostringstream got;
-    n.visit([&](auto&& v) { got << v; });
-    throw SceneError(where(key, &n) + "key '" + key + "': expected " + expected + ", got " +
-                     std::string(toml::impl::node_type_friendly_names[static_cast<int>(n.type())]) + " " +
-                     got.str());
-  }
-  [[noreturn]] void missing(const std::string& key, const std::string& expected) const {
-    throw SceneError(file_ + ": key '" + key + "' is required (" + expected + ")");
-  }
-  void check_table(const toml::table& t, const std::string& prefix) const {
-    for (auto&& [k, v] : t) {
-      const std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-      if (known_.count(path)) continue;
-      if (v.is_table()) {
-        const bool any_known_below = std::any_of(
-            known_.begin(), known_.end(), [&](const std::string& s) { return s.rfind(path + ".", 0) == 0; });
-        if (any_known_below) {
-          check_table(*v.as_table(), path);
-          continue;
-        }
-      }
-      std::vector<const char*> names;
-      for (const auto& s : known_) names.push_back(s.c_str());
-      const toml::node* n = &v;
-      const int line = k.source().begin.line > 0 ? static_cast<int>(k.source().begin.line)
-                                                 : static_cast<int>(n->source().begin.line);
-      const std::string loc =
-          overridden_.count(path) ? file_ + ": (--set) " : file_ + ":" + std::to_string(line) + ": ";
-      throw SceneError(loc + "unknown key '" + path + "'" + suggestion(path, names));
-    }
-  }
-  template <class Names>
-  static std::string suggestion(const std::string& got, const Names& names) {
-    std::string best;
-    std::size_t best_d = std::string::npos;
-    for (const auto& c : names) {
-      const std::size_t d = distance(got, c);
-      if (d < best_d) best_d = d, best = c;
-    }
-    if (best.empty() || best_d > std::max<std::size_t>(2, got.size() / 3)) return "";
-    return "; did you mean '" + best + "'?";
-  }
-  static std::size_t distance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      cur[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      std::swap(prev, cur);
-    }
-    return prev[b.size()];
-  }
-
-  std::string file_, text_;
-  toml::table root_;
-  std::set<std::string> known_;
-  std::set<std::string> overridden_;
-  std::vector<std::string> assignments_;
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
 };
 
 }  // namespace ksph
