@@ -5,7 +5,9 @@ include(GoogleTest)
 function(ksph_test name)
   add_executable(${name} ${name}.cpp test_main.cpp)
   target_link_libraries(${name} PRIVATE ksph_core GTest::gtest)
-  gtest_discover_tests(${name} PROPERTIES LABELS "fast" ENVIRONMENT "OMP_PROC_BIND=false" DISCOVERY_TIMEOUT 60)
+  # discovered when ctest runs, so a build for a GPU that is not here still links
+  gtest_discover_tests(${name} PROPERTIES LABELS "fast" ENVIRONMENT "OMP_PROC_BIND=false" DISCOVERY_TIMEOUT 60
+                       DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 ksph_test(test_neighbors)
