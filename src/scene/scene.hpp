@@ -23,6 +23,11 @@ struct Scene {
   int progress_seconds = 2;
 };
 
+// eta for the generators' first guess of h (fixed-h runs override h anyway).
+inline double initial_eta(const Scene& s) {
+  return s.physics.smoothing == SmoothingMode::Adaptive ? s.physics.eta : 1.2;
+}
+
 inline KernelType parse_kernel(const std::string& k) {
   if (k == "cubic") return KernelType::Cubic;
   if (k == "quintic") return KernelType::Quintic;

@@ -73,9 +73,8 @@ struct SceneDoc::Impl {
       const std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (known.count(path)) continue;
       if (v.is_table()) {
-        const bool any_known_below = std::any_of(known.begin(), known.end(), [&](const std::string& s) {
-          return s.rfind(path + ".", 0) == 0;
-        });
+        const bool any_known_below = std::any_of(
+            known.begin(), known.end(), [&](const std::string& s) { return s.rfind(path + ".", 0) == 0; });
         if (any_known_below) {
           check_table(*v.as_table(), path);
           continue;
@@ -159,7 +158,8 @@ double SceneDoc::require_double(const std::string& key) {
   return get_double(key, 0.0);
 }
 
-double SceneDoc::get_double_in(const std::string& key, double fallback, double lo, double hi, bool inclusive_lo) {
+double SceneDoc::get_double_in(const std::string& key, double fallback, double lo, double hi,
+                               bool inclusive_lo) {
   const double x = get_double(key, fallback);
   const bool ok = (inclusive_lo ? x >= lo : x > lo) && x < hi && x == x;
   if (!ok) {
@@ -201,8 +201,8 @@ std::string SceneDoc::get_choice(const std::string& key, const std::string& fall
     if (v == c) return v;
   std::string list;
   for (const char* c : choices) list += std::string(list.empty() ? "" : ", ") + "\"" + c + "\"";
-  throw SceneError(impl_->where(key, impl_->node(key)) + "key '" + key + "': expected one of " + list + ", got \"" +
-                   v + "\"" + Impl::suggestion(v, choices));
+  throw SceneError(impl_->where(key, impl_->node(key)) + "key '" + key + "': expected one of " + list +
+                   ", got \"" + v + "\"" + Impl::suggestion(v, choices));
 }
 
 std::vector<double> SceneDoc::get_doubles(const std::string& key, const std::vector<double>& fallback) {
@@ -220,7 +220,8 @@ std::vector<double> SceneDoc::get_doubles(const std::string& key, const std::vec
   return out;
 }
 
-std::vector<std::string> SceneDoc::get_strings(const std::string& key, const std::vector<std::string>& fallback) {
+std::vector<std::string> SceneDoc::get_strings(const std::string& key,
+                                               const std::vector<std::string>& fallback) {
   const toml::node* n = impl_->lookup(key);
   if (!n) return fallback;
   if (auto v = n->value_exact<std::string>()) return {*v};
@@ -239,7 +240,8 @@ void SceneDoc::check_all_used() const { impl_->check_table(impl_->root, ""); }
 
 void SceneDoc::fail_value(const std::string& key, const std::string& expected, double got) const {
   std::ostringstream msg;
-  msg << impl_->where(key, impl_->node(key)) << "key '" << key << "': expected " << expected << ", got " << got;
+  msg << impl_->where(key, impl_->node(key)) << "key '" << key << "': expected " << expected << ", got "
+      << got;
   throw SceneError(msg.str());
 }
 

@@ -27,7 +27,7 @@ InitialConditions<Dim> generate_sedov(SceneDoc& doc, const Scene& scene) {
   const double P0 = doc.get_double_in("initial.P", 1e-5, 0.0, 1e300);
   const double E = doc.get_double_in("initial.energy", 1.0, 0.0, 1e300);
   const double cell = lattice_cell_volume<Dim>(box, n);
-  const double eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+  const double eta = initial_eta(scene);
   const double h = eta * std::pow(cell, 1.0 / Dim);
   const double gamma = scene.physics.gamma;
   InitialConditions<Dim> ic;
@@ -80,7 +80,7 @@ InitialConditions<Dim> generate_noh(SceneDoc& doc, const Scene& scene) {
   const double n = static_cast<double>(doc.get_int("initial.n", Dim == 2 ? 32 : 12, 1));
   const double P0 = doc.get_double_in("initial.P", 1e-6, 0.0, 1e300);
   const double cell = lattice_cell_volume<Dim>(box, n);
-  const double eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+  const double eta = initial_eta(scene);
   InitialConditions<Dim> ic;
   ic.box = box;
   for_each_lattice_point<Dim>(box, n, [&](const std::array<double, Dim>& x) {

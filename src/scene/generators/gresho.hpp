@@ -28,7 +28,7 @@ InitialConditions<Dim> generate_gresho(SceneDoc& doc, const Scene& scene) {
     const Box<2> box = read_box<2>(doc, {0.0, 0.0}, {1.0, 1.0}, {"periodic"});
     const double n = static_cast<double>(doc.get_int("initial.n", 64, 1));
     const double cell = lattice_cell_volume<2>(box, n);
-    const double eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+    const double eta = initial_eta(scene);
     InitialConditions<2> ic;
     ic.box = box;
     for_each_lattice_point<2>(box, n, [&](const std::array<double, 2>& x) {

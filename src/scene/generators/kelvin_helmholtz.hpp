@@ -27,7 +27,7 @@ InitialConditions<Dim> generate_kelvin_helmholtz(SceneDoc& doc, const Scene& sce
     const double n = static_cast<double>(doc.get_int("initial.n", seed ? 100 : 64, 1));
     const double P = doc.get_double_in("initial.P", 2.5, 0.0, 1e300);
     const double cell = lattice_cell_volume<2>(box, n);
-    const double eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+    const double eta = initial_eta(scene);
     InitialConditions<2> ic;
     ic.box = box;
     if (seed) {

@@ -35,7 +35,7 @@ inline ShockTubeSetup read_shock_tube(SceneDoc& doc, const Scene& scene) {
   s.periodic = doc.get_choice("initial.boundary", "wall", {"wall", "periodic"}) == "periodic";
   s.equal_spacing =
       doc.get_choice("initial.spacing", "equal_mass", {"equal_mass", "equal_spacing"}) == "equal_spacing";
-  s.eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+  s.eta = initial_eta(scene);
   return s;
 }
 

@@ -24,7 +24,7 @@ InitialConditions<Dim> generate_equilibrium_gas(SceneDoc& doc, const Scene& scen
   const double P = doc.get_double_in("initial.P", 1.0, 0.0, 1e300);
   const double sigma = doc.get_double_in("initial.velocity_dispersion", 0.1, 0.0, 1e300, true);
   const long seed = doc.get_int("initial.seed", 1, 0);
-  const double eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+  const double eta = initial_eta(scene);
   auto ic = make_uniform_box<Dim>(box, n, rho, P, Placement::Jittered, 0.2, static_cast<unsigned>(seed), eta);
   std::mt19937_64 rng(static_cast<unsigned>(seed) + 17);
   std::normal_distribution<double> N(0.0, sigma);
@@ -46,7 +46,7 @@ InitialConditions<Dim> generate_square_test(SceneDoc& doc, const Scene& scene) {
     const double P = doc.get_double_in("initial.P", 2.5, 0.0, 1e300);
     const double rho_out = doc.get_double_in("initial.rho_outside", 1.0, 0.0, 1e300);
     const auto vel = read_axes<2>(doc, "initial.velocity", {0.0, 0.0});
-    const double eta = scene.physics.smoothing == SmoothingMode::Adaptive ? scene.physics.eta : 1.2;
+    const double eta = initial_eta(scene);
     // equal masses: the inside lattice is twice as fine, so rho_in = 4 rho_out
     const double cell = lattice_cell_volume<2>(box, n), m = rho_out * cell;
     InitialConditions<2> ic;
