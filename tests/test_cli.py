@@ -65,6 +65,11 @@ def test_bad_input_is_one_clear_line_and_no_output(tmp):
                f"{name}: one line naming the problem ({want}), got {r.stderr!r}")
         expect(bad in r.stderr, f"{name}: the error names the file: {r.stderr!r}")
         expect(not os.path.exists(out), f"{name}: nothing is written for a bad scene")
+    r = ksph("--help", cwd=tmp)
+    expect(r.returncode == 0 and "Usage: ksph" in r.stdout and "Kokkos command line" not in r.stdout,
+           f"ksph --help shows ksph's help: {r.stdout[:200]!r}")
+    r = ksph("frobnicate", cwd=tmp)
+    expect(r.returncode == 2, f"an unknown subcommand exits 2, got {r.returncode}")
     r = ksph("run", os.path.join(INPUTS, "sod_1d.toml"), "--out", "/proc/ksph-not-writable", cwd=tmp)
     expect(r.returncode == 2 and "not writable" in r.stderr, f"unwritable output folder: {r.stderr!r}")
 

@@ -13,7 +13,24 @@
 
 int main(int argc, char** argv) {
   setenv("OMP_PROC_BIND", "false", 0);  // quiet Kokkos' binding advice unless the user chose
-  Kokkos::ScopeGuard kokkos(argc, argv);
+  // Kokkos also answers a bare --help with its own text: keep --help/-h for ksph,
+  // give Kokkos the rest (it removes the --kokkos-* flags it takes).
+  std::vector<char*> args;
+  bool help = false;
+  for (int a = 0; a < argc; ++a) {
+    const std::string s = argv[a];
+    if (a > 0 && (s == "--help" || s == "-h"))
+      help = true;
+    else
+      args.push_back(argv[a]);
+  }
+  int kargc = static_cast<int>(args.size());
+  Kokkos::ScopeGuard kokkos(kargc, args.data());
+  args.resize(kargc);
+  static char help_flag[] = "--help";
+  if (help) args.push_back(help_flag);
+  argc = static_cast<int>(args.size());
+  argv = args.data();
   CLI::App app{"ksph: smoothed particle hydrodynamics on Kokkos (OpenMP or CUDA)", "ksph"};
   app.set_version_flag("--version", std::string("ksph 0.1.0, Kokkos ") + std::to_string(KOKKOS_VERSION));
   app.require_subcommand(1);
