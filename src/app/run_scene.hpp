@@ -74,7 +74,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
     sim = std::make_unique<Simulation<Dim, K>>(ic, scene.physics);
   } else {
     const int k = snapshot_index(req.restart);
-    ParticleSet<Dim> ps(snapshot_particle_count(req.restart), scene.physics.required_fields());
+    ParticleSet<Dim> ps(snapshot_time_and_count(req.restart).second, scene.physics.required_fields());
     SnapshotInfo info;
     read_snapshot(req.restart, ps, info);
     sim = std::make_unique<Simulation<Dim, K>>(std::move(ps), ic.box, scene.physics, info.time, info.step,
@@ -83,10 +83,8 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
     for (int j = 0; j <= k; ++j) {  // the series so far, as the folder holds it
       const std::string f = (fs::path(req.restart).parent_path() / snapshot_name(j)).string();
       if (!fs::exists(f)) continue;
-      h5::Handle file(H5Fopen(f.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + f);
-      h5::Handle header(H5Gopen2(file.id(), "Header", H5P_DEFAULT), H5Gclose, "open /Header");
-      entries.push_back({snapshot_name(j), h5::read_attribute<double>(header.id(), "Time").at(0),
-                         snapshot_particle_count(f)});
+      const auto [time, count] = snapshot_time_and_count(f);
+      entries.push_back({snapshot_name(j), time, count});
     }
   }
   auto& s = *sim;

@@ -45,15 +45,4 @@ struct DeviceBox {
   }
 };
 
-template <int Dim>
-Box<Dim> make_box(std::array<double, Dim> lo, std::array<double, Dim> hi, std::array<bool, Dim> periodic) {
-  Box<Dim> b;
-  for (int d = 0; d < Dim; ++d) {
-    b.lo[d] = lo[d];
-    b.extent[d] = hi[d] - lo[d];
-    b.periodic[d] = periodic[d];
-  }
-  return b;
-}
-
 }  // namespace ksph

@@ -25,13 +25,7 @@ enum class Scalar : int {
   Count
 };
 
-enum class Vector : int {
-  Position,
-  Velocity,
-  Acceleration,
-  VelocityHalf,  // leapfrog half-step velocity
-  Count
-};
+enum class Vector : int { Position, Velocity, Acceleration, Count };
 
 inline constexpr int kScalarCount = static_cast<int>(Scalar::Count);
 inline constexpr int kVectorCount = static_cast<int>(Vector::Count);
@@ -41,8 +35,8 @@ inline constexpr std::array<std::string_view, kScalarCount> kScalarNames = {
     "Masses",       "Density",     "SmoothingLength", "InternalEnergy", "Entropy",   "Pressure",
     "SoundSpeed",   "Omega",       "ThermalRate",     "ViscosityAlpha", "AlphaRate", "VelocityDivergence",
     "VelocityCurl", "SignalSpeed", "NeighborCount"};
-inline constexpr std::array<std::string_view, kVectorCount> kVectorNames = {
-    "Coordinates", "Velocities", "Accelerations", "VelocitiesHalf"};
+inline constexpr std::array<std::string_view, kVectorCount> kVectorNames = {"Coordinates", "Velocities",
+                                                                            "Accelerations"};
 
 // Which attributes a ParticleSet allocates. Position, velocity, mass and id always are.
 class FieldSet {

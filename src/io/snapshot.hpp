@@ -161,12 +161,14 @@ void read_snapshot(const std::string& path, ParticleSet<Dim, Space>& ps, Snapsho
   Kokkos::deep_copy(ps.ids(), h);
 }
 
-// Particle count of a snapshot (to allocate before read_snapshot).
-inline std::size_t snapshot_particle_count(const std::string& path) {
+// Time and particle count of a snapshot (the count allocates before read_snapshot).
+inline std::pair<double, std::size_t> snapshot_time_and_count(const std::string& path) {
   h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
   h5::Handle header(H5Gopen2(file.id(), "Header", H5P_DEFAULT), H5Gclose, "open /Header in " + path);
-  return h5::read_attribute<std::uint32_t>(header.id(), "NumPart_Total").at(0);
+  return {h5::read_attribute<double>(header.id(), "Time").at(0),
+          h5::read_attribute<std::uint32_t>(header.id(), "NumPart_Total").at(0)};
 }
+
 // The scene text and the --set assignments a snapshot was made with.
 inline std::pair<std::string, std::vector<std::string>> snapshot_scene(const std::string& path) {
   h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);

@@ -272,7 +272,7 @@ class Simulation {
     }
     update_thermodynamics(ps_, opt_);
     if (opt_.gradient == Gradient::IAD)
-      iad_singular_ = compute_iad<Dim, Space, K>(ps_, cells_, iad_C_, iad_flag_);
+      compute_iad<Dim, Space, K>(ps_, cells_, iad_C_, iad_flag_);  // singular tau_i: kernel gradient
     ForcePair<Dim, Space, K> pair{
         {}, FluidViews<Dim, Space>::from(ps_), force_settings(opt_), iad_C_, iad_flag_, a_new_, rate_new_};
     for_each_neighbor("ksph::forces", cells_, ps_.position(), pair);
@@ -307,7 +307,6 @@ class Simulation {
   ScalarView<Space> rate_new_;
   TensorView<Dim, Space> iad_C_;
   IndexView<Space> iad_flag_;
-  int iad_singular_ = 0;
   double t_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;
 };
