@@ -10,6 +10,7 @@ endif()
 
 option(KSPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(KSPH_BUILD_PERF "Build the benchmarks in perf/" ON)
+option(KSPH_SINGLE_PRECISION "Hydro attributes and pair arithmetic in float (positions stay double)" OFF)
 
 # Any Kokkos >= 3.4 found through Kokkos_ROOT / CMAKE_PREFIX_PATH (a user's own
 # Kokkos 4.x with CUDA works the same way).
@@ -33,9 +34,21 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 add_library(ksph_core INTERFACE)
 target_include_directories(ksph_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ksph_core INTERFACE Kokkos::kokkos Kokkos::kokkoskernels)
-# g++ vectorises no pair loop while std::sqrt keeps its errno path.
+# g++ vectorises no pair loop while std::sqrt keeps its errno path; the pair
+# loops' `omp simd` reductions need -fopenmp-simd (no OpenMP runtime).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(ksph_core INTERFACE -fno-math-errno)
+  target_compile_options(ksph_core INTERFACE -fno-math-errno -fopenmp-simd)
+  target_compile_definitions(ksph_core INTERFACE KSPH_OMP_SIMD)
+endif()
+kokkos_check(DEVICES CUDA RETURN_VALUE _ksph_has_cuda)
+option(KSPH_NATIVE "Tune host code for this machine's CPU (-march=native)" ON)
+if(KSPH_NATIVE AND NOT _ksph_has_cuda AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # 512-bit registers where the CPU has them (g++ 12 tunes an unknown Zen for 256)
+  target_compile_options(ksph_core INTERFACE -march=native -mprefer-vector-width=512)
+endif()
+
+if(KSPH_SINGLE_PRECISION)
+  target_compile_definitions(ksph_core INTERFACE KSPH_SINGLE_PRECISION)
 endif()
 
 find_package(tomlplusplus REQUIRED)
@@ -62,7 +75,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/default_scene.hpp.in
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/default_scene.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_scene.hpp COPYONLY)
 
-add_executable(ksph src/app/main.cpp)
+add_executable(ksph src/app/main.cpp src/app/run_1d.cpp src/app/run_2d.cpp src/app/run_3d.cpp)
 target_include_directories(ksph PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ksph PRIVATE ksph_core CLI11::CLI11)
 

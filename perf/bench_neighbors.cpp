@@ -1,6 +1,7 @@
-// Neighbour-search benchmark: build (bin + scan + reorder) and a cubic-spline
-// density sum at ~55 neighbours in a periodic 3D box of random particles, with
-// and without the reorder. Writes one CSV row per case to stdout.
+// Neighbour-search benchmark: bin + reorder, and one density pass (the
+// production evaluator, fixed h, cubic spline at ~55 neighbours) in a periodic
+// 3D box of random particles, through each CPU loop shape; with the candidates
+// the windows visit per neighbour. One CSV row per case on stdout.
 //
 //   bench_neighbors [--kokkos-threads=T] N [N...]
 #include <Kokkos_Core.hpp>
@@ -12,38 +13,48 @@
 #include <string>
 #include <vector>
 
-#include "core/particle_set.hpp"
-#include "neighbors/neighbor_loop.hpp"
+#include "neighbors/candidate_stats.hpp"
+#include "physics/density.hpp"
 #include "physics/kernels.hpp"
 
 namespace {
 constexpr int D = 3;
 using Space = Kokkos::DefaultExecutionSpace;
 using K = ksph::CubicSpline<D>;
-
-struct DensitySum : ksph::AllParticles {
-  using value_type = double;
-  double h, inv_h, support2;
-  ksph::ScalarView<Space> m, rho;
-  KOKKOS_INLINE_FUNCTION void interact(int, int j, const double (&)[D], double r2, int, double& acc) const {
-    if (r2 < support2) acc += m(j) * K::w(ksph::math::sqrt(r2) * inv_h, inv_h);
-  }
-  KOKKOS_INLINE_FUNCTION void finish(int i, const double& acc) const { rho(i) = acc; }
-};
+using Eval = ksph::DensityEval<D, Space, K, false, false>;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void run_case(int n, bool reorder, int reps) {
+struct Support {
+  double R;
+  KOKKOS_INLINE_FUNCTION double operator()(int) const { return R; }
+  KOKKOS_INLINE_FUNCTION bool operator()(int, int, double r2) const { return r2 < R * R; }
+};
+
+template <ksph::LoopShape Shape>
+double time_pass(const Eval& ev, const ksph::CellList<D, Space>& cells, const ksph::ParticleSet<D, Space>& ps,
+                 int reps) {
+  double best = 1e30;
+  for (int r = 0; r < reps; ++r) {
+    Kokkos::fence();
+    const auto t0 = std::chrono::steady_clock::now();
+    ksph::for_each_neighbor<Shape>("bench::density", cells, ps.position(), ev,
+                                   ksph::ActiveSet<Space>::all(static_cast<int>(ps.size())));
+    Kokkos::fence();
+    best = std::min(best, seconds_since(t0));
+  }
+  return best;
+}
+
+void run_case(int n, int reps) {
   ksph::Box<D> box;
   for (int d = 0; d < D; ++d) box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = true;
   ksph::ParticleSet<D, Space> ps(n, ksph::FieldSet{}
                                         .add(ksph::Scalar::Density)
                                         .add(ksph::Scalar::SmoothingLength)
-                                        .add(ksph::Scalar::InternalEnergy)
-                                        .add(ksph::Scalar::Pressure)
-                                        .add(ksph::Vector::Acceleration));
+                                        .add(ksph::Scalar::NeighborCount));
   {
     auto x = Kokkos::create_mirror_view(ps.position());
     std::mt19937_64 rng(1);
@@ -55,35 +66,31 @@ void run_case(int n, bool reorder, int reps) {
   }
   // 4/3 pi (2h)^3 n = 55 neighbours
   const double support = std::cbrt(55.0 / (4.0 / 3.0 * M_PI * n));
-  const double h = support / K::radius;
+  Kokkos::deep_copy(ps.scalar(ksph::Scalar::SmoothingLength), support / K::radius);
   ksph::CellList<D, Space> cells;
-  const auto grid = ksph::make_cell_grid(box, support, n);
-  double t_build = 1e30, t_sum = 1e30;
+  double t_build = 1e30;
   for (int r = 0; r < reps; ++r) {
     Kokkos::fence();
-    auto t0 = std::chrono::steady_clock::now();
-    cells.build(grid, ps.position(), n);
-    if (reorder) {
-      ps.reorder(cells.permutation());
-      cells.mark_reordered();
-    }
+    const auto t0 = std::chrono::steady_clock::now();
+    cells.build(ksph::make_cell_grid(box, support, n), ps.position(), n);
+    if (cells.displaced() > 0) ps.reorder(cells.permutation());
+    cells.mark_reordered();
     Kokkos::fence();
     t_build = std::min(t_build, seconds_since(t0));
-    t0 = std::chrono::steady_clock::now();
-    ksph::for_each_neighbor(
-        "bench::density", cells, ps.position(),
-        DensitySum{{}, h, 1.0 / h, support * support, ps.mass(), ps.scalar(ksph::Scalar::Density)});
-    Kokkos::fence();
-    t_sum = std::min(t_sum, seconds_since(t0));
   }
-  // mean density check: a uniform random box has <rho> ~ 1
+  ksph::IndexView<Space> state("state", n);
+  const Eval ev{ksph::FluidViews<D, Space>::from(ps), state, {}, {}, 1, 1e30, 1e-4, false};
+  const double t_win = time_pass<ksph::LoopShape::Windows>(ev, cells, ps, reps);
+  const double t_list = time_pass<ksph::LoopShape::CompactList>(ev, cells, ps, reps);
+  const Support sup{support};
+  const auto st = ksph::candidate_stats(cells, ps.position(), sup, sup);
   double mean_rho = 0;
   auto rho = ps.scalar(ksph::Scalar::Density);
   Kokkos::parallel_reduce(
       "bench::mean", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i, double& s) { s += rho(i); },
       mean_rho);
-  std::printf("%d,%d,%s,%.6f,%.6f,%.4e,%.4e,%.4f\n", Space().concurrency(), n, reorder ? "yes" : "no",
-              t_build, t_sum, n / t_build, n / t_sum, mean_rho / n);
+  std::printf("%d,%d,%.6f,%.6f,%.6f,%.4e,%.4e,%.3f,%.2f,%.4f\n", Space().concurrency(), n, t_build, t_win,
+              t_list, n / t_win, n / t_list, st.per_neighbour(), st.neighbours / n, mean_rho / n);
   std::fflush(stdout);
 }
 }  // namespace
@@ -93,8 +100,9 @@ int main(int argc, char** argv) {
   std::vector<int> sizes;
   for (int a = 1; a < argc; ++a) sizes.push_back(static_cast<int>(std::stod(argv[a])));
   if (sizes.empty()) sizes = {10000, 100000, 1000000};
-  std::printf("threads,n,reorder,build_s,density_s,build_particles_per_s,density_particles_per_s,mean_rho\n");
-  for (int n : sizes)
-    for (bool reorder : {false, true}) run_case(n, reorder, n >= 1000000 ? 2 : 5);
+  std::printf(
+      "threads,n,build_reorder_s,density_windows_s,density_compact_s,windows_particles_per_s,"
+      "compact_particles_per_s,candidates_per_neighbour,neighbours,mean_rho\n");
+  for (int n : sizes) run_case(n, n >= 1000000 ? 2 : 5);
   return 0;
 }

@@ -1,6 +1,7 @@
 #pragma once
-// Pair functors that turn the neighbour loop into explicit neighbour lists (CSR),
-// so tests can compare them against brute force. A neighbour is (id, mirror
+// Pair functors (the reference loop's scalar contract, for_each_candidate) that
+// turn the windows into explicit neighbour lists (CSR), so tests can compare
+// them against brute force. A neighbour is (id, mirror
 // bits): mirror ghosts across walls count, the particle itself does not.
 #include "core/types.hpp"
 #include "neighbors/neighbor_loop.hpp"
@@ -8,7 +9,7 @@
 namespace ksph::test {
 
 template <int Dim, class Space>
-struct CountNeighbors : AllParticles {
+struct CountNeighbors {
   using value_type = int;
   double r2cut;
   IndexView<Space> count;
@@ -20,7 +21,7 @@ struct CountNeighbors : AllParticles {
 };
 
 template <int Dim, class Space>
-struct ListNeighbors : AllParticles {
+struct ListNeighbors {
   using value_type = int;
   double r2cut;
   IndexView<Space> start;

@@ -13,15 +13,23 @@ namespace {
 constexpr int D = 3;
 using Space = Kokkos::DefaultExecutionSpace;
 
-struct KernelSum : ksph::AllParticles {
-  using value_type = double;
-  double h2;
+// A density-like sum through the production evaluator contract and loop shape.
+struct KernelSum {
+  static constexpr int n_sum = 1, n_max = 0, n_j = 1;
+  struct I {};
+  double h;
   ksph::ScalarView<Space> m, out;
-  KOKKOS_INLINE_FUNCTION void interact(int, int j, const double (&)[D], double r2, int, double& acc) const {
-    const double q2 = r2 / h2;
-    if (q2 < 1.0) acc += m(j) * (1.0 - q2) * (1.0 - q2) * (1.0 + 0.3 * ksph::math::sqrt(q2));
+  KOKKOS_INLINE_FUNCTION I load_i(int) const { return {}; }
+  KOKKOS_INLINE_FUNCTION double radius(int, const I&) const { return h; }
+  const ksph::Real* j_field(int) const { return m.data(); }
+  KOKKOS_FORCEINLINE_FUNCTION void pair(const I&, const ksph::Real (&jv)[1], const ksph::Real (&)[D],
+                                        ksph::Real r2, int, ksph::Real (&sum)[1], ksph::Real (&)[1]) const {
+    const ksph::Real q2 = r2 / ksph::Real(h * h);
+    sum[0] = jv[0] * (1 - q2) * (1 - q2) * (1 + ksph::Real(0.3) * ksph::math::sqrt(q2));
   }
-  KOKKOS_INLINE_FUNCTION void finish(int i, const double& acc) const { out(i) = acc; }
+  KOKKOS_INLINE_FUNCTION void finish(int i, const I&, const ksph::SumsOf<KernelSum>& acc) const {
+    out(i) = acc.sum[0];
+  }
 };
 }  // namespace
 
@@ -46,14 +54,15 @@ int main(int argc, char** argv) {
   cells.build(ksph::make_cell_grid(box, h, n), ps.position(), n);
   ps.reorder(cells.permutation());
   cells.mark_reordered();
-  ksph::for_each_neighbor("digest::sum", cells, ps.position(),
-                          KernelSum{{}, h * h, ps.mass(), ps.scalar(ksph::Scalar::Density)});
+  ksph::for_each_neighbor<ksph::DefaultShapes<Space>::density>(
+      "digest::sum", cells, ps.position(), KernelSum{h, ps.mass(), ps.scalar(ksph::Scalar::Density)},
+      ksph::ActiveSet<Space>::all(n));
   auto rho = Kokkos::create_mirror_view(ps.scalar(ksph::Scalar::Density));
   Kokkos::deep_copy(rho, ps.scalar(ksph::Scalar::Density));
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a over the bytes, in cell order
   for (int i = 0; i < n; ++i) {
-    unsigned char b[8];
-    std::memcpy(b, &rho(i), 8);
+    unsigned char b[sizeof(ksph::Real)];
+    std::memcpy(b, &rho(i), sizeof b);
     for (unsigned char c : b) hash = (hash ^ c) * 1099511628211ull;
   }
   std::printf("threads=%d digest=%016llx\n", Space().concurrency(), static_cast<unsigned long long>(hash));

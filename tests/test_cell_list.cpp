@@ -65,8 +65,9 @@ TYPED_TEST(CellListTest, CountsOffsetsPermutationConsistent) {
       EXPECT_LE(pts[i][d], (cc[d] + 1) / grid.inv_cell[d] + 1e-12);
     }
   }
-  // cell width is at least the radius
-  for (int d = 0; d < D; ++d) EXPECT_GE(1.0 / grid.inv_cell[d], 0.07);
+  // cells are at least the width across, x_split fine cells of one width along x
+  for (int d = 0; d < D; ++d) EXPECT_GE((d == 0 ? grid.x_split : 1) / grid.inv_cell[d], 0.07);
+  EXPECT_EQ(grid.n[0] % grid.x_split, 0);
 }
 
 TYPED_TEST(CellListTest, ReorderKeepsAttributesWithTheirId) {
@@ -137,11 +138,12 @@ TYPED_TEST(CellListTest, UnrequestedAttributesAreNotAllocated) {
   ParticleSet<D, S> plain(10, FieldSet{});
   EXPECT_FALSE(plain.has(Scalar::ViscosityAlpha));
   EXPECT_THROW(plain.scalar(Scalar::ViscosityAlpha), std::logic_error);
-  EXPECT_EQ(plain.bytes_per_particle(), sizeof(ParticleId) + sizeof(Real) * (1 + 2 * D));
+  // id, position (always double), velocity and mass (Real)
+  EXPECT_EQ(plain.bytes_per_particle(), sizeof(ParticleId) + sizeof(Coord) * D + sizeof(Real) * (1 + D));
   FieldSet with_alpha;
   with_alpha.add(Scalar::ViscosityAlpha);
   ParticleSet<D, S> switched(10, with_alpha);
-  EXPECT_EQ(switched.scalar(Scalar::ViscosityAlpha).extent(0), 10u);
+  EXPECT_EQ(switched.scalar(Scalar::ViscosityAlpha).extent(0), padded(10));
   EXPECT_EQ(switched.bytes_per_particle(), plain.bytes_per_particle() + sizeof(Real));
 }
 

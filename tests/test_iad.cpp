@@ -22,14 +22,16 @@ void check_iad_inverse() {
   o.eta = 1.2;
   const auto ic = make_uniform_box<Dim>(b, Dim == 2 ? 24 : 8, 1.0, 1.0, Placement::Jittered, 0.5, 4, 1.2);
   Simulation<Dim, K> sim(ic, o);
-  const auto& ps = sim.particles();
+  auto ps = sim.particles();  // shares the simulation's Views
   CellList<Dim> cells;
   double hmax = 0;
   for (double h : host_scalar(ps, Scalar::SmoothingLength)) hmax = std::max(hmax, h);
   cells.build(make_cell_grid(b, K::radius * hmax, ps.size()), ps.position(), ps.size());
-  TensorView<Dim, Kokkos::DefaultExecutionSpace> C;
-  IndexView<Kokkos::DefaultExecutionSpace> singular;
-  EXPECT_EQ((compute_iad<Dim, Kokkos::DefaultExecutionSpace, K>(ps, cells, C, singular)), 0);
+  ps.reorder(cells.permutation());
+  cells.mark_reordered();
+  IadMatrices<Dim, Kokkos::DefaultExecutionSpace> iad;
+  EXPECT_EQ((compute_iad<Dim, Kokkos::DefaultExecutionSpace, K>(ps, cells, iad)), 0);
+  const auto C = iad.C;
   auto hC = Kokkos::create_mirror_view(C);
   Kokkos::deep_copy(hC, C);
   std::vector<std::vector<double>> x;

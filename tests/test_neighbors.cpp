@@ -54,19 +54,21 @@ NeighborMap<Dim> brute_force(const Points<Dim>& p, const Box<Dim>& box, double r
   return out;
 }
 
-// Neighbour lists through the cell list and the team loop, keyed by id.
+// Neighbour lists through the cell list and the windows, keyed by id. `width`
+// is the grid's cell width relative to the radius: the windows must find every
+// neighbour whatever the grid (cells narrower than the radius, or wider).
 template <int Dim, class Space>
-NeighborMap<Dim> cell_search(ParticleSet<Dim, Space>& ps, const Box<Dim>& box, double radius, bool reorder) {
+NeighborMap<Dim> cell_search(ParticleSet<Dim, Space>& ps, const Box<Dim>& box, double radius,
+                             double width = 1.0) {
   CellList<Dim, Space> cells;
-  cells.build(make_cell_grid(box, radius, ps.size()), ps.position(), ps.size());
-  if (reorder) {
-    ps.reorder(cells.permutation());
-    cells.mark_reordered();
-  }
+  cells.build(make_cell_grid(box, std::min(width * radius, max_search_radius(box)), ps.size()), ps.position(),
+              ps.size());
+  ps.reorder(cells.permutation());
+  cells.mark_reordered();
   const int n = static_cast<int>(ps.size());
   IndexView<Space> count("count", n), start("start", n + 1);
-  for_each_neighbor("test::count", cells, ps.position(),
-                    CountNeighbors<Dim, Space>{{}, radius * radius, count});
+  for_each_candidate("test::count", cells, ps.position(), radius,
+                     CountNeighbors<Dim, Space>{radius * radius, count});
   int total = 0;
   Kokkos::parallel_scan(
       Kokkos::RangePolicy<Space>(0, n + 1),
@@ -78,9 +80,9 @@ NeighborMap<Dim> cell_search(ParticleSet<Dim, Space>& ps, const Box<Dim>& box, d
   IdView<Space> nbr_id("nbr_id", total);
   IndexView<Space> nbr_mirror("nbr_mirror", total);
   ScalarView<Space> nbr_dist("nbr_dist", total);
-  for_each_neighbor(
-      "test::list", cells, ps.position(),
-      ListNeighbors<Dim, Space>{{}, radius * radius, start, ps.ids(), nbr_id, nbr_mirror, nbr_dist});
+  for_each_candidate(
+      "test::list", cells, ps.position(), radius,
+      ListNeighbors<Dim, Space>{radius * radius, start, ps.ids(), nbr_id, nbr_mirror, nbr_dist});
   auto h_start = to_host(start);
   auto h_ids = to_host(ps.ids());
   auto h_nid = to_host(nbr_id);
@@ -148,12 +150,11 @@ TYPED_TEST(NeighborSearch, RandomMatchesBruteForce) {
     box.wall = wall;
     const auto pts = random_points<D>(n, box.lo, hi_of(box), 17 + pattern);
     for (double radius : {0.03, 0.11, 0.29, 0.45}) {
-      for (bool reorder : {false, true}) {
+      for (double width : {1.0, 0.37, 2.5}) {
         SCOPED_TRACE("periodic pattern " + std::to_string(pattern) + ", radius " + std::to_string(radius) +
-                     (reorder ? ", reordered" : ", unordered"));
+                     ", cell width " + std::to_string(width) + " radii");
         auto ps = make_particles<D, S>(pts);
-        EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, reorder), brute_force<D>(pts, box, radius)),
-                  0u);
+        EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, width), brute_force<D>(pts, box, radius)), 0u);
       }
     }
   }
@@ -180,8 +181,7 @@ TYPED_TEST(NeighborSearch, LatticeMatchesBruteForce) {
       box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = kind == 1, box.wall[d] = kind == 2;
     for (double radius : {1.5 * dx, 2.5 * dx}) {
       auto ps = make_particles<D, S>(pts);
-      EXPECT_GT(expect_same<D>(cell_search(ps, box, radius, true), brute_force<D>(pts, box, radius)),
-                pts.size());
+      EXPECT_GT(expect_same<D>(cell_search(ps, box, radius), brute_force<D>(pts, box, radius)), pts.size());
     }
   }
 }
@@ -196,9 +196,9 @@ TYPED_TEST(NeighborSearch, EdgeCases) {
   {  // N = 0 and N = 1
     Points<D> none, one(1, per.lo);
     auto p0 = make_particles<D, S>(none);
-    EXPECT_TRUE(cell_search(p0, per, 0.1, true).empty());
+    EXPECT_TRUE(cell_search(p0, per, 0.1).empty());
     auto p1 = make_particles<D, S>(one);
-    auto got = cell_search(p1, wall, 0.1, true);
+    auto got = cell_search(p1, wall, 0.1);
     ASSERT_EQ(got.size(), 1u);
     EXPECT_TRUE(got.begin()->second.empty());
   }
@@ -209,7 +209,7 @@ TYPED_TEST(NeighborSearch, EdgeCases) {
       for (int d = 0; d < D; ++d) p[d] += 0.01 * std::uniform_real_distribution<double>(0, 1)(rng);
     for (const Box<D>& box : {per, wall}) {
       auto ps = make_particles<D, S>(pts2);
-      expect_same<D>(cell_search(ps, box, 0.05, true), brute_force<D>(pts2, box, 0.05));
+      expect_same<D>(cell_search(ps, box, 0.05), brute_force<D>(pts2, box, 0.05));
     }
   }
   {  // particles exactly on the upper and lower edges of the box
@@ -217,20 +217,20 @@ TYPED_TEST(NeighborSearch, EdgeCases) {
     for (int d = 0; d < D; ++d) pts[d][d] = per.lo[d] + per.extent[d], pts[D + d][d] = per.lo[d];
     for (const Box<D>& box : {per, wall}) {
       auto ps = make_particles<D, S>(pts);
-      expect_same<D>(cell_search(ps, box, 0.15, false), brute_force<D>(pts, box, 0.15));
+      expect_same<D>(cell_search(ps, box, 0.15), brute_force<D>(pts, box, 0.15));
     }
   }
   {  // fewer than 3 cells along periodic axes: each neighbour counted once
     auto pts = random_points<D>(120, per.lo, hi_of(per), 7);
     for (double radius : {0.34, 0.45}) {  // 2 cells, then 2 or 1 cells per axis
       auto ps = make_particles<D, S>(pts);
-      expect_same<D>(cell_search(ps, per, radius, true), brute_force<D>(pts, per, radius));
+      expect_same<D>(cell_search(ps, per, radius), brute_force<D>(pts, per, radius));
     }
   }
   {  // radius larger than the whole box on open axes: everybody is a neighbour
     auto pts = random_points<D>(80, wall.lo, hi_of(wall), 8);
     auto ps = make_particles<D, S>(pts);
-    const auto got = cell_search(ps, wall, 10.0, true);
+    const auto got = cell_search(ps, wall, 10.0);
     for (const auto& [id, list] : got) EXPECT_EQ(list.size(), pts.size() - 1);
     expect_same<D>(got, brute_force<D>(pts, wall, 10.0));
   }
@@ -240,7 +240,7 @@ TYPED_TEST(NeighborSearch, EdgeCases) {
     auto pts = random_points<D>(40, wall.lo, hi_of(wall), 9);
     for (double radius : {0.2, 3.0}) {
       auto ps = make_particles<D, S>(pts);
-      expect_same<D>(cell_search(ps, walled, radius, true), brute_force<D>(pts, walled, radius));
+      expect_same<D>(cell_search(ps, walled, radius), brute_force<D>(pts, walled, radius));
     }
   }
 }

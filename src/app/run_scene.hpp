@@ -12,13 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "io/diagnostics_csv.hpp"
-#include "io/json_writer.hpp"
-#include "io/progress.hpp"
 #include "io/snapshot.hpp"
-#include "io/xdmf.hpp"
 #include "scene/registry.hpp"
-#include "sim/simulation.hpp"
 
 namespace ksph {
 
@@ -63,177 +58,12 @@ inline int snapshot_index(const std::string& path) {
   return k;
 }
 
-template <int Dim, class K>
-int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, const InitialConditions<Dim>& ic,
-                   const RunRequest& req, const std::string& out) {
-  namespace fs = std::filesystem;
-  std::unique_ptr<Simulation<Dim, K>> sim;
-  int next_snapshot = 0;
-  std::vector<XdmfEntry> entries;
-  if (req.restart.empty()) {
-    sim = std::make_unique<Simulation<Dim, K>>(ic, scene.physics);
-  } else {
-    const int k = snapshot_index(req.restart);
-    ParticleSet<Dim> ps(snapshot_time_and_count(req.restart).second, scene.physics.required_fields());
-    SnapshotInfo info;
-    read_snapshot(req.restart, ps, info);
-    sim = std::make_unique<Simulation<Dim, K>>(std::move(ps), ic.box, scene.physics, info.time, info.step,
-                                               info.last_dt);
-    next_snapshot = k + 1;
-    for (int j = 0; j <= k; ++j) {  // the series so far, as the folder holds it
-      const std::string f = (fs::path(req.restart).parent_path() / snapshot_name(j)).string();
-      if (!fs::exists(f)) continue;
-      const auto [time, count] = snapshot_time_and_count(f);
-      entries.push_back({snapshot_name(j), time, count});
-    }
-  }
-  auto& s = *sim;
-  const auto fields = snapshot_fields(s.particles());
-  const std::string out_s = out;
-  std::string overrides;
-  for (const auto& a : doc.assignments()) overrides += a + "\n";
-  auto write_output = [&]() {
-    const std::string name = snapshot_name(next_snapshot++);
-    write_snapshot((fs::path(out_s) / name).string(), s.particles(), s.box(), scene.physics,
-                   SnapshotInfo{s.time(), s.steps(), s.last_dt(), doc.text(), scene.name, overrides});
-    entries.push_back({name, s.time(), s.particles().size()});
-    write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
-  };
-  DiagnosticsCsv diag((fs::path(out) / "diagnostics.csv").string(), !req.restart.empty());
-  const Diagnostics d0 = s.diagnostics();
-  if (req.restart.empty()) {
-    diag.write(0, d0);
-    write_output();
-  }
-  std::fprintf(stderr,
-               "ksph: %s (%s, %dD): %zu particles, %zu bytes/particle, t %.4g -> %.4g, output in %s\n",
-               scene.name.c_str(), scene.kind.c_str(), Dim, s.particles().size(),
-               s.particles().bytes_per_particle(), s.time(), scene.t_end, out.c_str());
-  Progress progress(scene.t_end, s.particles().size(), scene.progress_seconds);
-  progress.start(s.steps(), s.time());
-  const auto t0 = std::chrono::steady_clock::now();
-  const long first_step = s.steps();
-  int max_unconverged = 0;
-  for (double t_out : scene.output_times) {
-    if (t_out <= s.time() * (1 + 1e-14)) continue;
-    s.advance_to(t_out, [&](const Simulation<Dim, K>& sm) {
-      max_unconverged = std::max(max_unconverged, sm.last_density_report().unconverged);
-      if (sm.steps() % scene.diagnostics_every == 0) diag.write(sm.steps(), sm.diagnostics());
-      progress.update(sm.steps(), sm.time(), sm.last_dt());
-    });
-    write_output();
-  }
-  progress.finish();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const Diagnostics d1 = s.diagnostics();
-
-  // analysis against the exact or analytic solution
-  HostState<Dim> st;
-  st.time = s.time();
-  for (int d = 0; d < Dim; ++d) {
-    st.x[d] = host_component(s.particles(), Vector::Position, d);
-    st.v[d] = host_component(s.particles(), Vector::Velocity, d);
-  }
-  st.m = host_scalar(s.particles(), Scalar::Mass);
-  st.rho = host_scalar(s.particles(), Scalar::Density);
-  st.P = host_scalar(s.particles(), Scalar::Pressure);
-  st.h = host_scalar(s.particles(), Scalar::SmoothingLength);
-  JsonObject errors;
-  if (auto ana = kind.analysis<Dim>()) {
-    for (const auto& [k, v] : ana(doc, scene, st)) errors.add(k, v);
-  }
-  if (scene.kind == "shock_tube" && scene.physics.formulation != Formulation::Isothermal) {
-    const ShockTubeSetup setup = read_shock_tube(doc, scene);
-    const ExactRiemann exact(setup.left, setup.right, scene.physics.gamma, setup.x0);
-    std::ofstream prof(fs::path(out) / "exact_profile.csv");
-    prof << "x,rho,v,P\n";
-    for (int k = 0; k <= 2000; ++k) {
-      const double x = setup.x_lo + (setup.x_hi - setup.x_lo) * k / 2000.0;
-      const GasState g = exact.sample(x, s.time());
-      prof << x << "," << g.rho << "," << g.v << "," << g.P << "\n";
-    }
-  }
-  const long steps = s.steps() - first_step;
-  JsonObject j;
-  j.add("scene", scene.name);
-  j.add("kind", scene.kind);
-  j.add("scene_file", req.scene_path.empty() ? std::string("(built-in)") : req.scene_path);
-  j.add("dimension", Dim);
-  j.add("particles", static_cast<long>(s.particles().size()));
-  j.add("time", s.time());
-  j.add("steps", steps);
-  j.add("total_steps", s.steps());
-  j.add("wall_seconds", wall);
-  j.add("particle_steps_per_second", wall > 0 ? s.particles().size() * steps / wall : 0.0);
-  j.add("backend", Kokkos::DefaultExecutionSpace::name());
-  j.add("threads", Kokkos::DefaultExecutionSpace().concurrency());
-  j.add("kokkos_version", static_cast<long>(KOKKOS_VERSION));
-  j.add("active_terms", active_terms(scene.physics));
-  j.add("bytes_per_particle", static_cast<long>(s.particles().bytes_per_particle()));
-  j.add("restarted_from", req.restart);
-  JsonObject cons;
-  cons.add("mass_initial", d0.mass);
-  cons.add("mass_final", d1.mass);
-  cons.add("energy_initial", d0.total());
-  cons.add("energy_final", d1.total());
-  cons.add("energy_relative_drift",
-           d0.total() != 0 ? (d1.total() - d0.total()) / std::fabs(d0.total()) : 0.0);
-  for (int d = 0; d < 3; ++d)
-    cons.add(std::string("momentum_drift_") + "xyz"[d], d1.momentum[d] - d0.momentum[d]);
-  cons.add("max_unconverged_h", max_unconverged);
-  j.add_object("conservation", cons);
-  j.add_object("errors", errors);
-  {
-    const std::string p = (fs::path(out) / "summary.json").string();
-    std::ofstream f(p + ".tmp");
-    f << j.str() << "\n";
-    f.close();
-    fs::rename(p + ".tmp", p);
-  }
-  std::fprintf(stderr,
-               "ksph: done: %ld steps in %.2f s (%.3g particle-steps/s); wrote %d snapshots, snapshots.xmf, "
-               "diagnostics.csv, summary.json in %s\n",
-               steps, wall, wall > 0 ? s.particles().size() * steps / wall : 0.0, next_snapshot, out.c_str());
-  return 0;
-}
-
+// Defined in app/run_dimension.hpp, instantiated in src/app/run_<d>d.cpp.
 template <int Dim>
-int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunRequest& req) {
-  namespace fs = std::filesystem;
-  const auto ic = kind.generator<Dim>()(doc, scene);
-  doc.check_all_used();
-  try {
-    scene.physics.validate();
-    ic.box.validate();
-  } catch (const std::invalid_argument& e) {
-    throw SceneError(doc.file() + ": " + e.what());
-  }
-  if (ic.size() == 0) throw SceneError(doc.file() + ": the scene generates no particles");
-  std::string out = req.out_dir.empty() ? scene.out_dir : req.out_dir;
-  if (!req.restart.empty() && req.out_dir.empty()) out = fs::path(req.restart).parent_path().string();
-  if (out.empty()) out = ".";
-  const std::size_t bytes = ParticleSet<Dim>(0, scene.physics.required_fields())
-                                .bytes_per_particle();  // what the run will allocate
-  if (req.check_only) {
-    std::string terms;
-    for (const auto& t : active_terms(scene.physics)) terms += (terms.empty() ? "" : ", ") + t;
-    std::printf(
-        "%s: ok: %s, kind %s, %dD, %zu particles, %zu bytes/particle, t_end %g, %zu snapshots -> %s\n  "
-        "terms: %s\n",
-        doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, ic.size(), bytes, scene.t_end,
-        scene.output_times.size() + 1, out.c_str(), terms.c_str());
-    return 0;
-  }
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || access(out.c_str(), W_OK) != 0)
-    throw SceneError(doc.file() + ": output folder '" + out + "' is not writable" +
-                     (ec ? " (" + ec.message() + ")" : ""));
-  return with_kernel<Dim>(scene.physics.kernel, [&](auto tag) {
-    using K = typename decltype(tag)::type;
-    return run_simulation<Dim, K>(doc, scene, kind, ic, req, out);
-  });
-}
+int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunRequest& req);
+extern template int run_dimension<1>(SceneDoc&, Scene&, const SceneKind&, const RunRequest&);
+extern template int run_dimension<2>(SceneDoc&, Scene&, const SceneKind&, const RunRequest&);
+extern template int run_dimension<3>(SceneDoc&, Scene&, const SceneKind&, const RunRequest&);
 
 inline int run_scene(const RunRequest& req) {
   std::vector<std::string> sets = req.sets;

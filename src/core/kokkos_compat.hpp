@@ -8,6 +8,7 @@ namespace ksph::math {
 
 #if KOKKOS_VERSION >= 40000
 using Kokkos::cbrt;
+using Kokkos::ceil;
 using Kokkos::cos;
 using Kokkos::exp;
 using Kokkos::fabs;
@@ -18,6 +19,7 @@ using Kokkos::sin;
 using Kokkos::sqrt;
 #else
 using Kokkos::Experimental::cbrt;
+using Kokkos::Experimental::ceil;
 using Kokkos::Experimental::cos;
 using Kokkos::Experimental::exp;
 using Kokkos::Experimental::fabs;

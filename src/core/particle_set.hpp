@@ -2,7 +2,8 @@
 // ParticleSet: structure-of-arrays particle storage in Kokkos Views.
 // One View per scalar attribute, one LayoutLeft View (a contiguous array per
 // component) per vector attribute, a unique 64-bit id per particle. Attributes
-// not in the FieldSet are never allocated.
+// not in the FieldSet are never allocated. Views hold kViewPad zeroed entries
+// past the last particle (see core/types.hpp); size() is the particle count.
 #include <array>
 #include <cstddef>
 #include <stdexcept>
@@ -17,9 +18,9 @@ namespace detail {
 // new a[k] = old a[perm[k]], through a scratch buffer of at least n 8-byte slots.
 // A free function: nvcc forbids extended lambdas in private member functions.
 template <class Space, class View>
-void permute(const View& a, const IndexView<Space>& perm, Real* scratch, int n) {
+void permute(const View& a, const IndexView<Space>& perm, double* scratch, int n) {
   using T = typename View::non_const_value_type;
-  static_assert(sizeof(T) <= sizeof(Real), "scratch holds 8-byte values");
+  static_assert(sizeof(T) <= sizeof(double), "scratch holds 8-byte values");
   Kokkos::View<T*, typename Space::memory_space, Kokkos::MemoryUnmanaged> tmp(reinterpret_cast<T*>(scratch),
                                                                               n);
   Kokkos::parallel_for(
@@ -37,6 +38,7 @@ class ParticleSet {
   using execution_space = Space;
   using Scalars = ScalarView<Space>;
   using Vectors = VectorView<Dim, Space>;
+  using Coords = CoordView<Dim, Space>;
   using Ids = IdView<Space>;
 
   ParticleSet() = default;
@@ -51,18 +53,21 @@ class ParticleSet {
     if (!has(f)) missing(kScalarNames[static_cast<int>(f)]);
     return scalars_[static_cast<int>(f)];
   }
+  // Velocity, Acceleration (Real); the positions are position() (always double).
   Vectors vector(Vector f) const {
+    if (f == Vector::Position) throw std::logic_error("ParticleSet: positions are position(), in double");
     if (!has(f)) missing(kVectorNames[static_cast<int>(f)]);
     return vectors_[static_cast<int>(f)];
   }
-  Vectors position() const { return vector(Vector::Position); }
+  Coords position() const { return position_; }
   Vectors velocity() const { return vector(Vector::Velocity); }
   Scalars mass() const { return scalar(Scalar::Mass); }
   Ids ids() const { return ids_; }
 
   // Bytes of particle storage per particle (what the run's FieldSet costs).
   std::size_t bytes_per_particle() const {
-    return sizeof(ParticleId) + sizeof(Real) * (fields_.scalar_count() + Dim * fields_.vector_count());
+    return sizeof(ParticleId) + sizeof(Coord) * Dim +
+           sizeof(Real) * (fields_.scalar_count() + Dim * (fields_.vector_count() - 1));
   }
 
   // Reorders every allocated attribute: new[k] = old[perm[k]]. perm must be a
@@ -70,12 +75,13 @@ class ParticleSet {
   void reorder(const IndexView<Space>& perm) {
     if (perm.extent(0) < n_) throw std::invalid_argument("ParticleSet::reorder: permutation too short");
     if (scratch_.extent(0) < n_)
-      scratch_ = Kokkos::View<Real*, typename Space::memory_space>(
+      scratch_ = Kokkos::View<double*, typename Space::memory_space>(
           Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::scratch"), n_);
     for (int f = 0; f < kScalarCount; ++f)
       if (fields_.has(static_cast<Scalar>(f))) permute(scalars_[f], perm);
+    for (int d = 0; d < Dim; ++d) permute(Kokkos::subview(position_, Kokkos::ALL, d), perm);
     for (int f = 0; f < kVectorCount; ++f)
-      if (fields_.has(static_cast<Vector>(f)))
+      if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
         for (int d = 0; d < Dim; ++d) permute(Kokkos::subview(vectors_[f], Kokkos::ALL, d), perm);
     permute(ids_, perm);
   }
@@ -89,10 +95,12 @@ class ParticleSet {
   void allocate(std::size_t n) {
     n_ = n;
     for (int f = 0; f < kScalarCount; ++f)
-      if (fields_.has(static_cast<Scalar>(f))) scalars_[f] = Scalars(std::string(kScalarNames[f]), n);
+      if (fields_.has(static_cast<Scalar>(f))) scalars_[f] = Scalars(std::string(kScalarNames[f]), padded(n));
+    position_ = Coords(std::string(kVectorNames[static_cast<int>(Vector::Position)]), padded(n));
     for (int f = 0; f < kVectorCount; ++f)
-      if (fields_.has(static_cast<Vector>(f))) vectors_[f] = Vectors(std::string(kVectorNames[f]), n);
-    ids_ = Ids("ParticleIDs", n);
+      if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
+        vectors_[f] = Vectors(std::string(kVectorNames[f]), padded(n));
+    ids_ = Ids("ParticleIDs", padded(n));
   }
 
   template <class View>
@@ -103,9 +111,10 @@ class ParticleSet {
   std::size_t n_ = 0;
   FieldSet fields_;
   std::array<Scalars, kScalarCount> scalars_;
-  std::array<Vectors, kVectorCount> vectors_;
+  Coords position_;
+  std::array<Vectors, kVectorCount> vectors_;  // the Position slot stays empty
   Ids ids_;
-  Kokkos::View<Real*, typename Space::memory_space> scratch_;
+  Kokkos::View<double*, typename Space::memory_space> scratch_;
 };
 
 }  // namespace ksph

@@ -140,10 +140,11 @@ void read_snapshot(const std::string& path, ParticleSet<Dim, Space>& ps, Snapsho
     need(name);
     const auto data = h5::read_dataset<double>(part.id(), name);
     if (data.size() != 3 * n) throw std::runtime_error(path + ": /PartType0/" + name + " has the wrong size");
-    auto h = Kokkos::create_mirror_view(ps.vector(static_cast<Vector>(v)));
-    for (std::size_t i = 0; i < n; ++i)
-      for (int d = 0; d < Dim; ++d) h(i, d) = data[3 * i + d];
-    Kokkos::deep_copy(ps.vector(static_cast<Vector>(v)), h);
+    for (int d = 0; d < Dim; ++d) {
+      std::vector<double> c(n);
+      for (std::size_t i = 0; i < n; ++i) c[i] = data[3 * i + d];
+      set_component(ps, static_cast<Vector>(v), d, c);
+    }
   }
   for (int s = 0; s < kScalarCount; ++s) {
     if (!ps.has(static_cast<Scalar>(s))) continue;

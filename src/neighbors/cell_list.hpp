@@ -22,7 +22,7 @@ class CellList {
   // positions or positions outside the box (the drift wraps periodic axes).
   // A particle exactly on the upper face of a periodic axis is moved to the
   // lower face, so every particle lies inside its cell.
-  void build(const CellGrid<Dim>& grid, const VectorView<Dim, Space>& x, std::size_t n) {
+  void build(const CellGrid<Dim>& grid, const CoordView<Dim, Space>& x, std::size_t n) {
     grid_ = grid;
     n_ = n;
     reordered_ = false;
@@ -63,7 +63,7 @@ class CellList {
   auto permutation() const { return Kokkos::subview(perm_, std::pair<std::size_t, std::size_t>(0, n_)); }
 
   // Public only because nvcc forbids device lambdas in private member functions.
-  void check_positions(const CellGrid<Dim>& g, const VectorView<Dim, Space>& x, int n) const {
+  void check_positions(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x, int n) const {
     int first_bad = n;
     Kokkos::parallel_reduce(
         "ksph::cells::check", Kokkos::RangePolicy<Space>(0, n),
@@ -90,7 +90,7 @@ class CellList {
     }
   }
 
-  void detail_build(const CellGrid<Dim>& g, const VectorView<Dim, Space>& x, int n) {
+  void detail_build(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x, int n) {
     const int nc = g.total;
     auto cell_of = cell_of_;
     auto counts = counts_;

@@ -1,110 +1,127 @@
 #pragma once
 // Density by kernel summation, rho_i = sum_j m_j W(r_ij, h_i), and the
 // smoothing length. Adaptive mode solves rho_i h_i^d = m_i eta^d per particle
-// by Newton-Raphson inside a bracket, bisecting when a Newton step leaves it,
+// by Newton-Raphson in ln h inside a bracket, bisecting when a step leaves it,
 // and gives the grad-h factor Omega_i = 1 + h_i/(d rho_i) d rho_i/d h_i
 // (Springel & Hernquist 2002; Price 2012). The same pass measures div v and
-// |curl v| when a viscosity switch needs them.
-#include <cstdio>
-
+// |curl v| when a viscosity switch needs them (compile-time: a run without a
+// switch never computes them). Each iteration visits only the particles whose
+// h has not converged yet, each with its own search radius.
 #include "neighbors/neighbor_loop.hpp"
 #include "physics/fluid_views.hpp"
 
 namespace ksph {
 
-template <int Dim>
-struct DensityAcc {
-  double rho = 0, drho_dh = 0, nnb = 0, divv = 0;
-  double curl[3] = {0, 0, 0};
-};
+// d (-1)^(mirror bit d): the sign a mirror ghost's velocity component d takes.
+KOKKOS_INLINE_FUNCTION Real mirror_sign(int mirror, int d) {
+  return ((mirror >> d) & 1) ? Real(-1) : Real(1);
+}
 
-template <int Dim, class Space, class K>
-struct DensityPair {
-  using value_type = DensityAcc<Dim>;
+template <int Dim, class Space, class K, bool Div, bool Curl>
+struct DensityEval {
+  static_assert(Div || !Curl, "curl v is measured with div v");
+  static constexpr int n_curl = Curl ? (Dim == 3 ? 3 : (Dim == 2 ? 1 : 0)) : 0;
+  enum Sum { Rho, DRhoDh, Count, DivV };
+  static constexpr int n_sum = 3 + (Div ? 1 : 0) + n_curl;
+  static constexpr int n_max = 0;
+  static constexpr int n_j = 1 + (Div ? Dim : 0);  // m, then v
+  struct I {
+    Real h, inv_h;
+    Real v[Dim];
+  };
+
   FluidViews<Dim, Space> f;
   IndexView<Space> state;      // 1: iterating, 0: converged, 2: pinned at h_cap
   ScalarView<Space> hlo, hhi;  // Newton bracket; hhi <= 0 means unbounded
-  double eta_d;                // eta^Dim
-  double h_cap;                // largest h the current cell grid can serve
-  double tol;
-  bool adaptive, need_div, need_curl;
+  Real eta_d;                  // eta^Dim
+  Real h_cap;                  // largest h the box allows (half a periodic box)
+  Real tol;
+  bool adaptive;
 
-  KOKKOS_INLINE_FUNCTION bool active(int i) const { return state(i) == 1; }
+  KOKKOS_INLINE_FUNCTION I load_i(int i) const {
+    I iv;
+    iv.h = f.h(i);
+    iv.inv_h = Real(1) / iv.h;
+    for (int d = 0; d < Dim; ++d) iv.v[d] = Div ? f.v(i, d) : Real(0);
+    return iv;
+  }
+  KOKKOS_INLINE_FUNCTION double radius(int, const I& iv) const {
+    return K::radius * static_cast<double>(iv.h);
+  }
+  const Real* j_field(int k) const { return k == 0 ? f.m.data() : f.v.data() + (k - 1) * f.v.stride(1); }
 
-  KOKKOS_INLINE_FUNCTION void interact(int i, int j, const double (&dx)[Dim], double r2, int mirror,
-                                       value_type& acc) const {
-    const double hi = f.h(i);
-    if (r2 >= K::radius * K::radius * hi * hi) return;
-    const double inv_h = 1.0 / hi;
-    const double r = math::sqrt(r2);
-    const double q = r * inv_h;
-    const double mj = f.m(j);
-    acc.rho += mj * K::w(q, inv_h);
-    acc.drho_dh += mj * K::dw_dh(q, inv_h);
-    acc.nnb += 1.0;
-    if (need_div && r2 > 0.0) {
-      const double F = K::dw(q, inv_h) / r;  // grad W = F dx
-      double vij[Dim];
-      for (int d = 0; d < Dim; ++d) {
-        const double vj = ((mirror >> d) & 1) ? -f.v(j, d) : f.v(j, d);
-        vij[d] = f.v(i, d) - vj;
-      }
-      double vdotdx = 0.0;
+  KOKKOS_FORCEINLINE_FUNCTION void pair(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim], Real r2,
+                                        int mirror, Real (&sum)[n_sum], Real (&)[1]) const {
+    const Real r = math::sqrt(r2);
+    const Real q = r * iv.inv_h;
+    const Real mj = jv[0];
+    sum[Rho] = mj * K::w(q, iv.inv_h);
+    sum[DRhoDh] = mj * K::dw_dh(q, iv.inv_h);
+    sum[Count] = Real(1);
+    if constexpr (Div) {
+      const Real F = r2 > Real(0) ? K::dw(q, iv.inv_h) / r : Real(0);  // grad W = F dx
+      Real vij[Dim];
+      for (int d = 0; d < Dim; ++d) vij[d] = iv.v[d] - mirror_sign(mirror, d) * jv[1 + d];
+      Real vdotdx = 0;
       for (int d = 0; d < Dim; ++d) vdotdx += vij[d] * dx[d];
-      acc.divv += mj * F * vdotdx;
-      if (need_curl) {
-        if constexpr (Dim == 2) {
-          acc.curl[0] += mj * F * (vij[0] * dx[1] - vij[1] * dx[0]);
-        } else if constexpr (Dim == 3) {
-          acc.curl[0] += mj * F * (vij[1] * dx[2] - vij[2] * dx[1]);
-          acc.curl[1] += mj * F * (vij[2] * dx[0] - vij[0] * dx[2]);
-          acc.curl[2] += mj * F * (vij[0] * dx[1] - vij[1] * dx[0]);
-        }
+      sum[DivV] = mj * F * vdotdx;
+      if constexpr (Curl && Dim == 2) {
+        sum[DivV + 1] = mj * F * (vij[0] * dx[1] - vij[1] * dx[0]);
+      } else if constexpr (Curl && Dim == 3) {
+        sum[DivV + 1] = mj * F * (vij[1] * dx[2] - vij[2] * dx[1]);
+        sum[DivV + 2] = mj * F * (vij[2] * dx[0] - vij[0] * dx[2]);
+        sum[DivV + 3] = mj * F * (vij[0] * dx[1] - vij[1] * dx[0]);
       }
     }
   }
 
-  KOKKOS_INLINE_FUNCTION void store(int i, const value_type& acc, double omega) const {
-    f.rho(i) = acc.rho;
-    f.nnb(i) = acc.nnb - 1.0;  // not counting the particle itself
+  KOKKOS_INLINE_FUNCTION void store(int i, const SumsOf<DensityEval>& acc, Real omega) const {
+    const Real rho = acc.sum[Rho];
+    f.rho(i) = rho;
+    f.nnb(i) = acc.sum[Count] - Real(1);  // not counting the particle itself
     if (adaptive) f.omega(i) = omega;
-    if (need_div) {
-      const double norm = -1.0 / (omega * acc.rho);
-      f.divv(i) = norm * acc.divv;
-      if (need_curl)
-        f.curlv(i) = math::fabs(norm) * math::sqrt(acc.curl[0] * acc.curl[0] + acc.curl[1] * acc.curl[1] +
-                                                   acc.curl[2] * acc.curl[2]);
+    if constexpr (Div) {
+      const Real norm = Real(-1) / (omega * rho);
+      f.divv(i) = norm * acc.sum[DivV];
+      if constexpr (Curl) {
+        Real c2 = 0;
+        for (int k = 0; k < n_curl; ++k) c2 += acc.sum[DivV + 1 + k] * acc.sum[DivV + 1 + k];
+        f.curlv(i) = math::fabs(norm) * math::sqrt(c2);
+      }
     }
   }
 
-  KOKKOS_INLINE_FUNCTION void finish(int i, const value_type& acc) const {
+  KOKKOS_INLINE_FUNCTION void finish(int i, const I& iv, const SumsOf<DensityEval>& acc) const {
     if (!adaptive) {
-      store(i, acc, 1.0);
+      store(i, acc, Real(1));
       state(i) = 0;
       return;
     }
-    const double h = f.h(i);
-    double hd = 1.0;
+    const Real h = iv.h;
+    Real hd = 1;
     for (int d = 0; d < Dim; ++d) hd *= h;
-    const double rho_h = f.m(i) * eta_d / hd;  // density the h-rho relation wants at this h
-    const double fun = acc.rho - rho_h;
-    const double dfun = acc.drho_dh + Dim * rho_h / h;
-    // f(h) < 0 means h is too small.
-    if (fun < 0.0)
-      hlo(i) = h;
+    const Real rho = acc.sum[Rho], drho_dh = acc.sum[DRhoDh];
+    const Real rho_h = f.m(i) * eta_d / hd;  // density the h-rho relation wants at this h
+    const Real omega = Real(1) + h / (Real(Dim) * rho) * drho_dh;
+    // Newton on F(ln h) = ln(rho / rho_h), F' = d Omega: from too small an h
+    // (only the particle itself in reach) a step still grows h by ~2x, where
+    // Newton on rho - rho_h would creep up by ~h/d.
+    const Real F = math::log(rho / rho_h);
+    if (F < Real(0))
+      hlo(i) = h;  // h is too small
     else
       hhi(i) = h;
-    double h_new = h - fun / dfun;
-    const double lo = hlo(i), up = hhi(i);
-    const bool in_bracket = dfun > 0.0 && h_new > lo && (up <= 0.0 || h_new < up) && math::is_finite(h_new);
-    if (!in_bracket) h_new = up > 0.0 ? 0.5 * (lo + up) : 2.0 * h;
-    const double omega = 1.0 + h / (Dim * acc.rho) * acc.drho_dh;
+    Real h_new = h * math::exp(-F / (Real(Dim) * omega));
+    const Real lo = hlo(i), up = hhi(i);
+    const bool in_bracket =
+        omega > Real(0) && h_new > lo && (up <= Real(0) || h_new < up) && math::is_finite(h_new);
+    if (!in_bracket)
+      h_new = up <= Real(0) ? Real(2) * h : (lo > Real(0) ? math::sqrt(lo * up) : Real(0.5) * up);
     store(i, acc, omega);  // the sums at the h just used, also when h moves on
     if (math::fabs(h_new - h) <= tol * h) {
       state(i) = 0;
     } else if (h_new >= h_cap) {
-      // the grid cannot see further: the caller grows the grid and solves again
-      if (h >= h_cap) state(i) = 2;
+      state(i) = h >= h_cap ? 2 : 1;  // the box cannot hold a larger support
       f.h(i) = h_cap;
     } else {
       f.h(i) = h_new;
@@ -114,20 +131,22 @@ struct DensityPair {
 
 struct DensityReport {
   int iterations = 0;
-  int unconverged = 0;  // still iterating after the iteration limit
-  int pinned = 0;       // stopped at the grid's largest h: grow the grid and solve again
+  int unconverged = 0;       // still iterating after the iteration limit
+  int pinned = 0;            // stopped at the largest h the box allows
+  long particle_visits = 0;  // sum over iterations of the particles visited
 };
 
-// Solves for density and h on a binned (and reordered) particle set.
+// Solves for density and h on a binned, reordered particle set.
 template <int Dim, class Space>
 class DensitySolver {
  public:
-  template <class K>
+  template <class K, bool Div, bool Curl, LoopShape Shape = DefaultShapes<Space>::density>
   DensityReport solve(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells, bool adaptive,
-                      double eta, double tol, int max_iter, bool need_div, bool need_curl) {
+                      double eta, double tol, int max_iter, double h_cap) {
     const int n = static_cast<int>(ps.size());
     if (state_.extent(0) < ps.size()) {
       state_ = IndexView<Space>("ksph::density::state", n);
+      list_ = IndexView<Space>("ksph::density::active", n);
       if (adaptive) {
         hlo_ = ScalarView<Space>("ksph::density::hlo", n);
         hhi_ = ScalarView<Space>("ksph::density::hhi", n);
@@ -142,17 +161,22 @@ class DensitySolver {
         });
     double eta_d = 1.0;
     for (int d = 0; d < Dim; ++d) eta_d *= eta;
-    DensityPair<Dim, Space, K> pair{FluidViews<Dim, Space>::from(ps), state, hlo,      hhi,      eta_d,
-                                    cells.grid().radius / K::radius,  tol,   adaptive, need_div, need_curl};
+    const DensityEval<Dim, Space, K, Div, Curl> ev{FluidViews<Dim, Space>::from(ps),
+                                                   state,
+                                                   hlo,
+                                                   hhi,
+                                                   static_cast<Real>(eta_d),
+                                                   static_cast<Real>(h_cap),
+                                                   static_cast<Real>(tol),
+                                                   adaptive};
     DensityReport rep;
+    ActiveSet<Space> active = ActiveSet<Space>::all(n);
     for (int it = 0; it < (adaptive ? max_iter : 1); ++it) {
-      for_each_neighbor("ksph::density", cells, ps.position(), pair);
+      for_each_neighbor<Shape>("ksph::density", cells, ps.position(), ev, active);
       ++rep.iterations;
-      int left = 0;
-      Kokkos::parallel_reduce(
-          "ksph::density::count", Kokkos::RangePolicy<Space>(0, n),
-          KOKKOS_LAMBDA(int i, int& c) { c += state(i) == 1; }, left);
-      if (left == 0) break;
+      rep.particle_visits += active.count;
+      active = still_iterating(n);
+      if (active.count == 0) break;
     }
     Kokkos::parallel_reduce(
         "ksph::density::report", Kokkos::RangePolicy<Space>(0, n),
@@ -164,8 +188,27 @@ class DensitySolver {
     return rep;
   }
 
+  // The particles still iterating, in slot order (public for nvcc).
+  ActiveSet<Space> still_iterating(int n) {
+    auto state = state_;
+    auto list = list_;
+    int count = 0;
+    Kokkos::parallel_scan(
+        "ksph::density::compact", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(int i, int& sum, bool final) {
+          if (state(i) != 1) return;
+          if (final) list(sum) = i;
+          ++sum;
+        },
+        count);
+    ActiveSet<Space> a;
+    a.list = list;
+    a.count = count;
+    return a;
+  }
+
  private:
-  IndexView<Space> state_;
+  IndexView<Space> state_, list_;
   ScalarView<Space> hlo_, hhi_;
 };
 

@@ -8,7 +8,8 @@ namespace ksph {
 
 template <int Dim, class Space>
 struct FluidViews {
-  VectorView<Dim, Space> x, v, a;
+  CoordView<Dim, Space> x;
+  VectorView<Dim, Space> v, a;
   ScalarView<Space> m, rho, h, u, A, P, c, omega, thermal_rate, alpha, alpha_rate, divv, curlv, vsig, nnb;
 
   static FluidViews from(const ParticleSet<Dim, Space>& ps) {

@@ -5,145 +5,217 @@
 // pairs) or the classic Monaghan & Gingold (1983) Pi_ij of the seed report,
 // the Balsara (1995) shear limiter, and artificial conductivity on u (Price
 // 2008). Every pair term is antisymmetric, so momentum is conserved to round-off.
+//
+// Two stages: prepare_forces() computes each particle's factors once (1/h,
+// P/(Omega rho^2), 1/(Omega rho), alpha times the Balsara factor, 1/Omega);
+// ForceEval's pair() then reads them for i and j. The viscosity form, the
+// conductivity and the gradient (kernel or IAD) are template parameters
+// (physics/force_scheme.hpp picks them from the run's options).
+#include "neighbors/reach.hpp"
+#include "physics/density.hpp"
 #include "physics/eos.hpp"
 #include "physics/iad.hpp"
 
 namespace ksph {
 
-template <int Dim>
-struct ForceAcc {
-  double a[Dim] = {};
-  double du_adiabatic = 0, du_visc = 0, du_cond = 0, vsig = 0;
-};
+struct SignalVelocityViscosity {};  // Monaghan (1997); also "no viscosity" with alpha = beta = 0
+struct ClassicViscosity {};         // Monaghan & Gingold (1983)
 
 struct ForceSettings {
-  Viscosity viscosity;
-  double alpha, beta, alpha_u;
-  bool alpha_field, balsara, conduction, grad_h, iad;
+  Real beta, alpha_u, gamma;
   Formulation form;
-  double gamma;
 };
 
-template <int Dim, class Space, class K>
-struct ForcePair : AllParticles {
-  using value_type = ForceAcc<Dim>;
+// Per-particle factors, computed once per step before the pair loop.
+template <int Dim, class Space>
+struct ForceFactors {
+  ScalarView<Space> inv_h, pre, g, alpha, inv_omega;  // inv_omega: conductivity only
+
+  void allocate(std::size_t n, bool conduction) {
+    if (inv_h.extent(0) >= padded(n)) return;
+    inv_h = ScalarView<Space>("ksph::force::inv_h", padded(n));
+    pre = ScalarView<Space>("ksph::force::pre", padded(n));
+    g = ScalarView<Space>("ksph::force::g", padded(n));
+    alpha = ScalarView<Space>("ksph::force::alpha", padded(n));
+    if (conduction) inv_omega = ScalarView<Space>("ksph::force::inv_omega", padded(n));
+  }
+  std::size_t bytes_per_particle() const { return sizeof(Real) * (4 + (inv_omega.extent(0) > 0 ? 1 : 0)); }
+};
+
+template <int Dim, class Space>
+void prepare_forces(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& o,
+                    ForceFactors<Dim, Space>& ff) {
+  ff.allocate(ps.size(), o.conduction_active());
+  const auto f = FluidViews<Dim, Space>::from(ps);
+  const auto F = ff;
+  const bool grad_h = o.smoothing == SmoothingMode::Adaptive && o.gradient == Gradient::Kernel;
+  const bool visc = o.viscosity != Viscosity::None, field = o.has_alpha_field(), balsara = o.balsara_active();
+  const bool cond = o.conduction_active();
+  const Real alpha0 = static_cast<Real>(o.alpha);
+  Kokkos::parallel_for(
+      "ksph::force::prepare", Kokkos::RangePolicy<Space>(0, ps.size()), KOKKOS_LAMBDA(int i) {
+        const Real rho = f.rho(i), h = f.h(i);
+        const Real omega = grad_h ? f.omega(i) : Real(1);
+        F.inv_h(i) = Real(1) / h;
+        F.pre(i) = f.P(i) / (omega * rho * rho);
+        F.g(i) = Real(1) / (omega * rho);
+        Real a = visc ? (field ? f.alpha(i) : alpha0) : Real(0);
+        if (balsara) {
+          const Real dv = math::fabs(f.divv(i));
+          a *= dv / (dv + f.curlv(i) + Real(1e-4) * f.c(i) / h);
+        }
+        F.alpha(i) = a;
+        if (cond) F.inv_omega(i) = Real(1) / omega;
+      });
+}
+
+template <int Dim, class Space, class K, class Visc, bool Cond, bool IAD>
+struct ForceEval {
+  static constexpr bool classic = std::is_same<Visc, ClassicViscosity>::value;
+  // j values, in this order (present ones only)
+  static constexpr int jM = 0, jIH = 1, jV = 2, jRho = jV + Dim, jC = jRho + 1, jPre = jC + 1, jG = jPre + 1,
+                       jA = jG + 1, jH = jA + 1;
+  static constexpr int jU = jH + (classic ? 1 : 0), jP = jU + 1, jIOm = jP + 1;
+  static constexpr int jMat = jU + (Cond ? 3 : 0), jOk = jMat + Dim * Dim;
+  static constexpr int n_j = jMat + (IAD ? Dim * Dim + 1 : 0);
+  enum Sum { DuAdiabatic = Dim, DuVisc, DuCond };
+  static constexpr int n_sum = Dim + 2 + (Cond ? 1 : 0);
+  static constexpr int n_max = 1;  // signal velocity
+  struct I {
+    Real h, inv_h, v[Dim], rho, c, pre, g, alpha, u, P, inv_omega, ok;
+    Real C[IAD ? Dim * Dim : 1];
+  };
+
   FluidViews<Dim, Space> f;
+  ForceFactors<Dim, Space> ff;
+  IadMatrices<Dim, Space> iad;
+  typename ReachMap<Dim, Space>::Lookup reach;
   ForceSettings s;
-  TensorView<Dim, Space> C;  // IAD matrices (iad only)
-  IndexView<Space> singular;
   VectorView<Dim, Space> a_out;
   ScalarView<Space> rate_out;
 
-  KOKKOS_INLINE_FUNCTION double balsara(int k) const {
-    const double dv = math::fabs(f.divv(k));
-    return dv / (dv + f.curlv(k) + 1e-4 * f.c(k) / f.h(k));
+  KOKKOS_INLINE_FUNCTION I load_i(int i) const {
+    I iv{};
+    iv.h = f.h(i);
+    iv.inv_h = ff.inv_h(i);
+    for (int d = 0; d < Dim; ++d) iv.v[d] = f.v(i, d);
+    iv.rho = f.rho(i), iv.c = f.c(i), iv.pre = ff.pre(i), iv.g = ff.g(i), iv.alpha = ff.alpha(i);
+    if constexpr (Cond) iv.u = f.u(i), iv.P = f.P(i), iv.inv_omega = ff.inv_omega(i);
+    if constexpr (IAD) {
+      iv.ok = iad.ok(i);
+      for (int k = 0; k < Dim * Dim; ++k) iv.C[k] = iad.C(i, k);
+    }
+    return iv;
   }
-  KOKKOS_INLINE_FUNCTION double alpha_of(int k) const {
-    double a = s.alpha_field ? f.alpha(k) : s.alpha;
-    return s.balsara ? a * balsara(k) : a;
+  // Pairs count while r < max(H_i, H_j): search out to the largest support that reaches i.
+  KOKKOS_INLINE_FUNCTION double radius(int i, const I& iv) const {
+    double x[Dim];
+    for (int d = 0; d < Dim; ++d) x[d] = f.x(i, d);
+    return math::max(K::radius * static_cast<double>(iv.h), reach(x));
   }
-  // grad W for particle k's smoothing length: kernel gradient, or IAD (a mirror
-  // ghost's matrix is its source's, reflected: entries (a, b) flip sign when
-  // exactly one of the axes a, b is mirrored).
-  KOKKOS_INLINE_FUNCTION void gradient(int k, int mirror, const double (&dx)[Dim], double r, double Fk,
-                                       double Wk, double (&g)[Dim]) const {
-    if (s.iad && singular(k) == 0) {
-      for (int a = 0; a < Dim; ++a) {
-        double sum = 0.0;
-        for (int b = 0; b < Dim; ++b) {
-          const bool flip = (((mirror >> a) ^ (mirror >> b)) & 1) != 0;
-          sum += (flip ? -1.0 : 1.0) * C(k, a * Dim + b) * dx[b];
-        }
-        g[a] = -Wk * sum;
+  const Real* j_field(int k) const {
+    if (k == jM) return f.m.data();
+    if (k == jIH) return ff.inv_h.data();
+    if (k >= jV && k < jV + Dim) return f.v.data() + (k - jV) * f.v.stride(1);
+    if (k == jRho) return f.rho.data();
+    if (k == jC) return f.c.data();
+    if (k == jPre) return ff.pre.data();
+    if (k == jG) return ff.g.data();
+    if (k == jA) return ff.alpha.data();
+    if (classic && k == jH) return f.h.data();
+    if (Cond && k == jU) return f.u.data();
+    if (Cond && k == jP) return f.P.data();
+    if (Cond && k == jIOm) return ff.inv_omega.data();
+    if (IAD && k >= jMat && k < jOk) return iad.C.data() + (k - jMat) * iad.C.stride(1);
+    return iad.ok.data();
+  }
+
+  // grad_k W_ij for the kernel of particle k: the kernel gradient F dx / r, or
+  // IAD's -W C_k dx where C_k is invertible (a mirror ghost's matrix is its
+  // source's, reflected: entry (a, b) flips sign when one of a, b is mirrored).
+  KOKKOS_FORCEINLINE_FUNCTION static void gradient(const Real (&dx)[Dim], Real F_over_r, Real W,
+                                                   const Real* C, Real ok, int mirror, Real (&g)[Dim]) {
+    for (int a = 0; a < Dim; ++a) {
+      g[a] = F_over_r * dx[a];
+      if constexpr (IAD) {
+        Real sum = 0;
+        for (int b = 0; b < Dim; ++b)
+          sum += mirror_sign(mirror, a) * mirror_sign(mirror, b) * C[a * Dim + b] * dx[b];
+        g[a] = ok > Real(0) ? -W * sum : g[a];
       }
-    } else {
-      for (int a = 0; a < Dim; ++a) g[a] = Fk * dx[a] / r;
     }
   }
 
-  KOKKOS_INLINE_FUNCTION void interact(int i, int j, const double (&dx)[Dim], double r2, int mirror,
-                                       value_type& acc) const {
-    if (r2 == 0.0) return;
-    const double hi = f.h(i), hj = f.h(j);
-    const double R2 = K::radius * K::radius;
-    const bool in_i = r2 < R2 * hi * hi, in_j = r2 < R2 * hj * hj;
-    if (!in_i && !in_j) return;
-    const double r = math::sqrt(r2);
-    const double inv_hi = 1.0 / hi, inv_hj = 1.0 / hj;
-    const double Fi = in_i ? K::dw(r * inv_hi, inv_hi) : 0.0;
-    const double Fj = in_j ? K::dw(r * inv_hj, inv_hj) : 0.0;
-    double Wi = 0.0, Wj = 0.0;
-    if (s.iad) {
-      Wi = in_i ? K::w(r * inv_hi, inv_hi) : 0.0;
-      Wj = in_j ? K::w(r * inv_hj, inv_hj) : 0.0;
-    }
-    double gi[Dim], gj[Dim];
-    gradient(i, 0, dx, r, Fi, Wi, gi);
-    gradient(j, mirror, dx, r, Fj, Wj, gj);
+  KOKKOS_FORCEINLINE_FUNCTION void pair(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim], Real r2,
+                                        int mirror, Real (&sum)[n_sum], Real (&mx)[1]) const {
+    const Real r = math::sqrt(r2);
+    const Real inv_r = r2 > Real(0) ? Real(1) / r : Real(0);
+    const Real ihj = jv[jIH];
+    const Real qi = r * iv.inv_h, qj = r * ihj;
+    const Real Fi = K::dw(qi, iv.inv_h), Fj = K::dw(qj, ihj);
+    Real gi[Dim], gj[Dim];
+    Real Wi = 0, Wj = 0;
+    if constexpr (IAD) Wi = K::w(qi, iv.inv_h), Wj = K::w(qj, ihj);
+    Real Cj[IAD ? Dim * Dim : 1];
+    for (int k = 0; k < (IAD ? Dim * Dim : 0); ++k) Cj[k] = jv[jMat + k];
+    gradient(dx, Fi * inv_r, Wi, iv.C, iv.ok, 0, gi);
+    gradient(dx, Fj * inv_r, Wj, Cj, IAD ? jv[IAD ? jOk : 0] : Real(0), mirror, gj);
 
-    double vij[Dim], vdotr = 0.0, vgi = 0.0, vgj = 0.0;
+    Real vdotdx = 0, vgi = 0, vgj = 0;
     for (int d = 0; d < Dim; ++d) {
-      const double vj = ((mirror >> d) & 1) ? -f.v(j, d) : f.v(j, d);
-      vij[d] = f.v(i, d) - vj;
-      vdotr += vij[d] * dx[d];
-      vgi += vij[d] * gi[d];
-      vgj += vij[d] * gj[d];
+      const Real vij = iv.v[d] - mirror_sign(mirror, d) * jv[jV + d];
+      vdotdx += vij * dx[d];
+      vgi += vij * gi[d];
+      vgj += vij * gj[d];
     }
-    vdotr /= r;
-
-    const double rhoi = f.rho(i), rhoj = f.rho(j), Pi = f.P(i), Pj = f.P(j), ci = f.c(i), cj = f.c(j);
-    const double omi = s.grad_h ? f.omega(i) : 1.0, omj = s.grad_h ? f.omega(j) : 1.0;
-    double qi = 0.0, qj = 0.0, Pi_classic = 0.0;
-    if (vdotr < 0.0) {
-      if (s.viscosity == Viscosity::SignalVelocity) {
-        qi = -0.5 * rhoi * (alpha_of(i) * ci - s.beta * vdotr) * vdotr;
-        qj = -0.5 * rhoj * (alpha_of(j) * cj - s.beta * vdotr) * vdotr;
-      } else if (s.viscosity == Viscosity::Classic) {
-        const double hbar = 0.5 * (hi + hj);
-        const double mu = hbar * vdotr * r / (r2 + 0.01 * hbar * hbar);
-        Pi_classic = (-0.5 * (alpha_of(i) + alpha_of(j)) * 0.5 * (ci + cj) * mu + s.beta * mu * mu) /
-                     (0.5 * (rhoi + rhoj));
-      }
+    const Real vr = vdotdx * inv_r;              // v_ij . r_hat
+    const Real w = vr < Real(0) ? vr : Real(0);  // approaching pairs only
+    const Real mj = jv[jM], rhoj = jv[jRho], cj = jv[jC];
+    Real coef_i = iv.pre, coef_j = jv[jPre], visc_heat;  // a_i -= m_j (coef_i g_i + coef_j g_j)
+    if constexpr (!classic) {
+      const Real qterm_i = Real(-0.5) * (iv.alpha * iv.c - s.beta * w) * w * iv.g;
+      const Real qterm_j = Real(-0.5) * (jv[jA] * cj - s.beta * w) * w * jv[jG];
+      coef_i += qterm_i, coef_j += qterm_j;
+      visc_heat = mj * qterm_i * vgi;
+      for (int d = 0; d < Dim; ++d) sum[d] = -mj * (coef_i * gi[d] + coef_j * gj[d]);
+    } else {
+      const Real hbar = Real(0.5) * (iv.h + jv[jH]);
+      const Real mu = hbar * w * r / (r2 + Real(0.01) * hbar * hbar);
+      const Real Pi = (Real(-0.25) * (iv.alpha + jv[jA]) * (iv.c + cj) * mu + s.beta * mu * mu) /
+                      (Real(0.5) * (iv.rho + rhoj));
+      visc_heat = mj * Real(0.25) * Pi * (vgi + vgj);
+      for (int d = 0; d < Dim; ++d)
+        sum[d] = -mj * (coef_i * gi[d] + coef_j * gj[d] + Real(0.5) * Pi * (gi[d] + gj[d]));
     }
-    const double mj = f.m(j);
-    const double pre_i = (Pi + qi) / (omi * rhoi * rhoi), pre_j = (Pj + qj) / (omj * rhoj * rhoj);
-    for (int d = 0; d < Dim; ++d)
-      acc.a[d] -= mj * (pre_i * gi[d] + pre_j * gj[d] + 0.5 * Pi_classic * (gi[d] + gj[d]));
-    acc.du_adiabatic += mj * Pi / (omi * rhoi * rhoi) * vgi;
-    acc.du_visc += mj * (qi / (omi * rhoi * rhoi) * vgi + 0.25 * Pi_classic * (vgi + vgj));
-    if (s.conduction) {
-      const double rhobar = 0.5 * (rhoi + rhoj);
-      const double vsig_u = math::sqrt(math::fabs(Pi - Pj) / rhobar);
-      acc.du_cond += mj * s.alpha_u * vsig_u * (f.u(i) - f.u(j)) / rhobar * 0.5 * (Fi / omi + Fj / omj);
+    sum[DuAdiabatic] = mj * iv.pre * vgi;
+    sum[DuVisc] = visc_heat;
+    if constexpr (Cond) {
+      const Real inv_rhobar = Real(2) / (iv.rho + rhoj);  // one division per pair
+      const Real vsig_u = math::sqrt(math::fabs(iv.P - jv[jP]) * inv_rhobar);
+      sum[DuCond] = mj * s.alpha_u * vsig_u * (iv.u - jv[jU]) * inv_rhobar * Real(0.5) *
+                    (Fi * iv.inv_omega + Fj * jv[jIOm]);
     }
-    const double vsig = ci + cj - 2.0 * (vdotr < 0.0 ? vdotr : 0.0);
-    acc.vsig = vsig > acc.vsig ? vsig : acc.vsig;
+    const bool neighbour = r2 > Real(0) && (qi < Real(K::radius) || qj < Real(K::radius));
+    mx[0] = neighbour ? iv.c + cj - Real(2) * w : Kokkos::reduction_identity<Real>::max();
   }
 
-  KOKKOS_INLINE_FUNCTION void finish(int i, const value_type& acc) const {
-    for (int d = 0; d < Dim; ++d) a_out(i, d) = acc.a[d];
+  KOKKOS_INLINE_FUNCTION void finish(int i, const I& iv, const SumsOf<ForceEval>& acc) const {
+    for (int d = 0; d < Dim; ++d) a_out(i, d) = acc.sum[d];
     if (s.form == Formulation::Energy) {
-      rate_out(i) = acc.du_adiabatic + acc.du_visc + acc.du_cond;
+      Real du = acc.sum[DuAdiabatic] + acc.sum[DuVisc];
+      if constexpr (Cond) du += acc.sum[DuCond];
+      rate_out(i) = du;
     } else if (s.form == Formulation::Entropy) {
       // only dissipation changes the entropic function
-      rate_out(i) = (s.gamma - 1.0) / math::pow(f.rho(i), s.gamma - 1.0) * acc.du_visc;
+      rate_out(i) = (s.gamma - Real(1)) / math::pow(iv.rho, s.gamma - Real(1)) * acc.sum[DuVisc];
     }
-    f.vsig(i) = acc.vsig > f.c(i) ? acc.vsig : f.c(i);
+    f.vsig(i) = acc.max[0] > iv.c ? acc.max[0] : iv.c;
   }
 };
 
 inline ForceSettings force_settings(const PhysicsOptions& o) {
-  return ForceSettings{o.viscosity,
-                       o.alpha,
-                       o.beta,
-                       o.alpha_u,
-                       o.has_alpha_field(),
-                       o.balsara_active(),
-                       o.conduction_active(),
-                       o.smoothing == SmoothingMode::Adaptive && o.gradient == Gradient::Kernel,
-                       o.gradient == Gradient::IAD,
-                       o.formulation,
-                       o.gamma};
+  return ForceSettings{static_cast<Real>(o.viscosity == Viscosity::None ? 0.0 : o.beta),
+                       static_cast<Real>(o.alpha_u), static_cast<Real>(o.gamma), o.formulation};
 }
 
 }  // namespace ksph

@@ -14,15 +14,11 @@
 namespace ksph {
 
 template <int Dim, class Space>
-using TensorView = Kokkos::View<double * [Dim * Dim], Kokkos::LayoutLeft, typename Space::memory_space>;
+using TensorView = Kokkos::View<Real * [Dim * Dim], Kokkos::LayoutLeft, typename Space::memory_space>;
 
-template <int Dim>
-struct TauAcc {
-  double t[Dim * Dim] = {};
-};
-
-// Inverts a small row-major matrix in place with KokkosBatched SerialLU +
-// SerialSolveLU. Returns false when the matrix is singular.
+// Inverts a small row-major matrix with KokkosBatched SerialLU + SerialSolveLU
+// (in double: tau is summed in Real, inverted once per particle). Returns
+// false when the matrix is singular.
 template <int Dim>
 KOKKOS_INLINE_FUNCTION bool invert_small(double (&a)[Dim * Dim], double (&inv)[Dim * Dim]) {
   using Unmanaged = Kokkos::View<double**, Kokkos::LayoutRight, Kokkos::AnonymousSpace,
@@ -43,47 +39,62 @@ KOKKOS_INLINE_FUNCTION bool invert_small(double (&a)[Dim * Dim], double (&inv)[D
   return true;
 }
 
-template <int Dim, class Space, class K>
-struct IadPair : AllParticles {
-  using value_type = TauAcc<Dim>;
-  FluidViews<Dim, Space> f;
+// The IAD matrices of a run: C_i and a weight that is 1 where tau_i was
+// invertible and 0 where the particle falls back to the kernel gradient.
+template <int Dim, class Space>
+struct IadMatrices {
   TensorView<Dim, Space> C;
-  IndexView<Space> singular;
+  ScalarView<Space> ok;
+};
 
-  KOKKOS_INLINE_FUNCTION void interact(int i, int j, const double (&dx)[Dim], double r2, int,
-                                       value_type& acc) const {
-    const double hi = f.h(i);
-    if (r2 >= K::radius * K::radius * hi * hi || r2 == 0.0) return;
-    const double inv_h = 1.0 / hi;
-    const double w = f.m(j) / f.rho(j) * K::w(math::sqrt(r2) * inv_h, inv_h);
-    for (int a = 0; a < Dim; ++a)
-      for (int b = 0; b < Dim; ++b) acc.t[a * Dim + b] += w * dx[a] * dx[b];
+template <int Dim, class Space, class K>
+struct IadEval {
+  static constexpr int n_sum = Dim * Dim, n_max = 0, n_j = 2;  // j: m, rho
+  struct I {
+    Real h, inv_h;
+  };
+  FluidViews<Dim, Space> f;
+  IadMatrices<Dim, Space> out;
+
+  KOKKOS_INLINE_FUNCTION I load_i(int i) const { return I{f.h(i), Real(1) / f.h(i)}; }
+  KOKKOS_INLINE_FUNCTION double radius(int, const I& iv) const {
+    return K::radius * static_cast<double>(iv.h);
   }
-  KOKKOS_INLINE_FUNCTION void finish(int i, const value_type& acc) const {
+  const Real* j_field(int k) const { return k == 0 ? f.m.data() : f.rho.data(); }
+  KOKKOS_FORCEINLINE_FUNCTION void pair(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim], Real r2,
+                                        int, Real (&sum)[n_sum], Real (&)[1]) const {
+    // the product with dx dx^T vanishes at r = 0 and W beyond the support
+    const Real w = jv[0] / jv[1] * K::w(math::sqrt(r2) * iv.inv_h, iv.inv_h);
+    for (int a = 0; a < Dim; ++a)
+      for (int b = 0; b < Dim; ++b) sum[a * Dim + b] = w * dx[a] * dx[b];
+  }
+  KOKKOS_INLINE_FUNCTION void finish(int i, const I&, const SumsOf<IadEval>& acc) const {
     double a[Dim * Dim], inv[Dim * Dim];
-    for (int k = 0; k < Dim * Dim; ++k) a[k] = acc.t[k];
+    for (int k = 0; k < Dim * Dim; ++k) a[k] = acc.sum[k];
     const bool ok = invert_small<Dim>(a, inv);
-    singular(i) = ok ? 0 : 1;
-    for (int k = 0; k < Dim * Dim; ++k) C(i, k) = ok ? inv[k] : 0.0;
+    out.ok(i) = ok ? Real(1) : Real(0);
+    for (int k = 0; k < Dim * Dim; ++k) out.C(i, k) = ok ? static_cast<Real>(inv[k]) : Real(0);
   }
 };
 
 // C_i for every particle; returns how many tau_i were singular (those
 // particles fall back to the kernel gradient).
-template <int Dim, class Space, class K>
+template <int Dim, class Space, class K, LoopShape Shape = DefaultShapes<Space>::density>
 int compute_iad(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells,
-                TensorView<Dim, Space>& C, IndexView<Space>& singular) {
+                IadMatrices<Dim, Space>& m) {
   const std::size_t n = ps.size();
-  if (C.extent(0) < n) {
-    C = TensorView<Dim, Space>("ksph::iad::C", n);
-    singular = IndexView<Space>("ksph::iad::singular", n);
+  if (m.C.extent(0) < padded(n)) {
+    m.C = TensorView<Dim, Space>("ksph::iad::C", padded(n));
+    m.ok = ScalarView<Space>("ksph::iad::ok", padded(n));
   }
-  for_each_neighbor("ksph::iad", cells, ps.position(),
-                    IadPair<Dim, Space, K>{{}, FluidViews<Dim, Space>::from(ps), C, singular});
+  for_each_neighbor<Shape>("ksph::iad", cells, ps.position(),
+                           IadEval<Dim, Space, K>{FluidViews<Dim, Space>::from(ps), m},
+                           ActiveSet<Space>::all(static_cast<int>(n)));
   int bad = 0;
-  auto s = singular;
+  auto ok = m.ok;
   Kokkos::parallel_reduce(
-      "ksph::iad::count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i, int& c) { c += s(i); }, bad);
+      "ksph::iad::count", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int i, int& c) { c += ok(i) == Real(0); }, bad);
   return bad;
 }
 

@@ -4,14 +4,15 @@
 // Wendland kernels reach to 2h, the quintic M6 to 3h. Wendland constants from
 // Dehnen & Aly (2012), rescaled from support H = 2h.
 #include "core/kokkos_compat.hpp"
+#include "core/types.hpp"
 
 namespace ksph {
 
 namespace kernel_detail {
-KOKKOS_INLINE_FUNCTION double pow3(double x) { return x * x * x; }
-KOKKOS_INLINE_FUNCTION double pow4(double x) { return x * x * x * x; }
-KOKKOS_INLINE_FUNCTION double pow5(double x) { return x * x * x * x * x; }
-KOKKOS_INLINE_FUNCTION double pos(double x) { return x > 0.0 ? x : 0.0; }
+KOKKOS_INLINE_FUNCTION Real pow3(Real x) { return x * x * x; }
+KOKKOS_INLINE_FUNCTION Real pow4(Real x) { return x * x * x * x; }
+KOKKOS_INLINE_FUNCTION Real pow5(Real x) { return x * x * x * x * x; }
+KOKKOS_INLINE_FUNCTION Real pos(Real x) { return x > Real(0) ? x : Real(0); }
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace kernel_detail
 
@@ -19,22 +20,22 @@ constexpr double kPi = 3.14159265358979323846;
 template <class Shape, int Dim>
 struct KernelBase {
   static constexpr int dim = Dim;
-  KOKKOS_INLINE_FUNCTION static double hpow(double inv_h) {
-    double p = inv_h;
+  KOKKOS_INLINE_FUNCTION static Real hpow(Real inv_h) {
+    Real p = inv_h;
     for (int d = 1; d < Dim; ++d) p *= inv_h;
     return p;
   }
   // W(r, h) given q = r/h and 1/h
-  KOKKOS_INLINE_FUNCTION static double w(double q, double inv_h) {
-    return Shape::sigma * hpow(inv_h) * Shape::f(q);
+  KOKKOS_INLINE_FUNCTION static Real w(Real q, Real inv_h) {
+    return Real(Shape::sigma) * hpow(inv_h) * Shape::f(q);
   }
   // dW/dr
-  KOKKOS_INLINE_FUNCTION static double dw(double q, double inv_h) {
-    return Shape::sigma * hpow(inv_h) * inv_h * Shape::df(q);
+  KOKKOS_INLINE_FUNCTION static Real dw(Real q, Real inv_h) {
+    return Real(Shape::sigma) * hpow(inv_h) * inv_h * Shape::df(q);
   }
   // dW/dh = -(1/h) (d W + q dW/dq)
-  KOKKOS_INLINE_FUNCTION static double dw_dh(double q, double inv_h) {
-    return -Shape::sigma * hpow(inv_h) * inv_h * (Dim * Shape::f(q) + q * Shape::df(q));
+  KOKKOS_INLINE_FUNCTION static Real dw_dh(Real q, Real inv_h) {
+    return -Real(Shape::sigma) * hpow(inv_h) * inv_h * (Real(Dim) * Shape::f(q) + q * Shape::df(q));
   }
 };
 
@@ -45,14 +46,14 @@ struct CubicSpline : KernelBase<CubicSpline<Dim>, Dim> {
   static constexpr double radius = 2.0;
   static constexpr double sigma =
       Dim == 1 ? 2.0 / 3.0 : (Dim == 2 ? 10.0 / (7.0 * kernel_detail::kPi) : 1.0 / kernel_detail::kPi);
-  KOKKOS_INLINE_FUNCTION static double f(double q) {
+  KOKKOS_INLINE_FUNCTION static Real f(Real q) {
     using namespace kernel_detail;
-    return 0.25 * pow3(pos(2.0 - q)) - pow3(pos(1.0 - q));
+    return Real(0.25) * pow3(pos(Real(2.0) - q)) - pow3(pos(Real(1.0) - q));
   }
-  KOKKOS_INLINE_FUNCTION static double df(double q) {
+  KOKKOS_INLINE_FUNCTION static Real df(Real q) {
     using namespace kernel_detail;
-    const double a = pos(2.0 - q), b = pos(1.0 - q);
-    return -0.75 * a * a + 3.0 * b * b;
+    const Real a = pos(Real(2) - q), b = pos(Real(1) - q);
+    return -Real(0.75) * a * a + Real(3.0) * b * b;
   }
 };
 
@@ -64,13 +65,15 @@ struct QuinticSpline : KernelBase<QuinticSpline<Dim>, Dim> {
   static constexpr double sigma =
       Dim == 1 ? 1.0 / 120.0
                : (Dim == 2 ? 7.0 / (478.0 * kernel_detail::kPi) : 1.0 / (120.0 * kernel_detail::kPi));
-  KOKKOS_INLINE_FUNCTION static double f(double q) {
+  KOKKOS_INLINE_FUNCTION static Real f(Real q) {
     using namespace kernel_detail;
-    return pow5(pos(3.0 - q)) - 6.0 * pow5(pos(2.0 - q)) + 15.0 * pow5(pos(1.0 - q));
+    return pow5(pos(Real(3.0) - q)) - Real(6.0) * pow5(pos(Real(2.0) - q)) +
+           Real(15.0) * pow5(pos(Real(1.0) - q));
   }
-  KOKKOS_INLINE_FUNCTION static double df(double q) {
+  KOKKOS_INLINE_FUNCTION static Real df(Real q) {
     using namespace kernel_detail;
-    return -5.0 * pow4(pos(3.0 - q)) + 30.0 * pow4(pos(2.0 - q)) - 75.0 * pow4(pos(1.0 - q));
+    return -Real(5.0) * pow4(pos(Real(3.0) - q)) + Real(30.0) * pow4(pos(Real(2.0) - q)) -
+           Real(75.0) * pow4(pos(Real(1.0) - q));
   }
 };
 
@@ -83,21 +86,21 @@ struct WendlandC2 : KernelBase<WendlandC2<Dim>, Dim> {
   static constexpr double sigma =
       Dim == 1 ? (5.0 / 4.0) / 2.0
                : (Dim == 2 ? (7.0 / kernel_detail::kPi) / 4.0 : (21.0 / (2.0 * kernel_detail::kPi)) / 8.0);
-  KOKKOS_INLINE_FUNCTION static double f(double q) {
+  KOKKOS_INLINE_FUNCTION static Real f(Real q) {
     using namespace kernel_detail;
-    const double x = 0.5 * q, a = pos(1.0 - x);
+    const Real x = Real(0.5) * q, a = pos(Real(1) - x);
     if constexpr (Dim == 1)
-      return pow3(a) * (1.0 + 3.0 * x);
+      return pow3(a) * (Real(1.0) + Real(3.0) * x);
     else
-      return pow4(a) * (1.0 + 4.0 * x);
+      return pow4(a) * (Real(1.0) + Real(4.0) * x);
   }
-  KOKKOS_INLINE_FUNCTION static double df(double q) {  // d f / d q
+  KOKKOS_INLINE_FUNCTION static Real df(Real q) {  // d f / d q
     using namespace kernel_detail;
-    const double x = 0.5 * q, a = pos(1.0 - x);
+    const Real x = Real(0.5) * q, a = pos(Real(1) - x);
     if constexpr (Dim == 1)
-      return 0.5 * (-12.0 * x * a * a);
+      return Real(0.5) * (-Real(12.0) * x * a * a);
     else
-      return 0.5 * (-20.0 * x * pow3(a));
+      return Real(0.5) * (-Real(20.0) * x * pow3(a));
   }
 };
 
@@ -109,21 +112,21 @@ struct WendlandC4 : KernelBase<WendlandC4<Dim>, Dim> {
   static constexpr double sigma =
       Dim == 1 ? (3.0 / 2.0) / 2.0
                : (Dim == 2 ? (9.0 / kernel_detail::kPi) / 4.0 : (495.0 / (32.0 * kernel_detail::kPi)) / 8.0);
-  KOKKOS_INLINE_FUNCTION static double f(double q) {
+  KOKKOS_INLINE_FUNCTION static Real f(Real q) {
     using namespace kernel_detail;
-    const double x = 0.5 * q, a = pos(1.0 - x);
+    const Real x = Real(0.5) * q, a = pos(Real(1) - x);
     if constexpr (Dim == 1)
-      return pow5(a) * (1.0 + 5.0 * x + 8.0 * x * x);
+      return pow5(a) * (Real(1.0) + Real(5.0) * x + Real(8.0) * x * x);
     else
-      return pow3(a) * pow3(a) * (1.0 + 6.0 * x + 35.0 / 3.0 * x * x);
+      return pow3(a) * pow3(a) * (Real(1.0) + Real(6.0) * x + Real(35.0) / Real(3.0) * x * x);
   }
-  KOKKOS_INLINE_FUNCTION static double df(double q) {
+  KOKKOS_INLINE_FUNCTION static Real df(Real q) {
     using namespace kernel_detail;
-    const double x = 0.5 * q, a = pos(1.0 - x);
+    const Real x = Real(0.5) * q, a = pos(Real(1) - x);
     if constexpr (Dim == 1)
-      return 0.5 * (-14.0 * x * (1.0 + 4.0 * x) * pow4(a));
+      return Real(0.5) * (-Real(14.0) * x * (Real(1.0) + Real(4.0) * x) * pow4(a));
     else
-      return 0.5 * (-56.0 / 3.0 * x * (1.0 + 5.0 * x) * pow5(a));
+      return Real(0.5) * (-Real(56.0) / Real(3.0) * x * (Real(1.0) + Real(5.0) * x) * pow5(a));
   }
 };
 

@@ -11,15 +11,18 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
-#include "physics/density.hpp"
-#include "physics/forces.hpp"
+#include "neighbors/candidate_stats.hpp"
+#include "physics/force_scheme.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/initial_conditions.hpp"
+#include "sim/phase_times.hpp"
 
 namespace ksph {
 
-template <int Dim, class K, class Space = Kokkos::DefaultExecutionSpace>
+// Shapes: the loop shape of each pass (neighbors/neighbor_loop.hpp).
+template <int Dim, class K, class Space = Kokkos::DefaultExecutionSpace, class Shapes = DefaultShapes<Space>>
 class Simulation {
  public:
   using Particles = ParticleSet<Dim, Space>;
@@ -53,8 +56,9 @@ class Simulation {
   double last_dt() const { return last_dt_; }
 
   // The largest stable step (or the fixed step of the seed's method).
-  double stable_dt() const {
+  double stable_dt() {
     if (opt_.fixed_dt > 0.0) return opt_.fixed_dt;
+    auto scope = times_.time(Phase::Integrate);
     const auto f = FluidViews<Dim, Space>::from(ps_);
     const double cfl = opt_.cfl, fa = opt_.accel_factor;
     const bool energy = opt_.formulation == Formulation::Energy;
@@ -98,9 +102,15 @@ class Simulation {
     if (!(dt > 0.0) || !std::isfinite(dt))
       throw std::runtime_error("time step " + std::to_string(dt) + " at t = " + std::to_string(t_) +
                                " is not a positive finite number: the run has become unstable");
-    predict(dt);
+    {
+      auto scope = times_.time(Phase::Integrate);
+      predict(dt);
+    }
     compute_forces();
-    correct(dt);
+    {
+      auto scope = times_.time(Phase::Integrate);
+      correct(dt);
+    }
     t_ += dt;
     ++steps_;
     last_dt_ = dt;
@@ -133,10 +143,11 @@ class Simulation {
     Kokkos::parallel_reduce(
         "ksph::diag::ranges", Kokkos::RangePolicy<Space>(0, ps_.size()),
         KOKKOS_LAMBDA(int i, double& hmin, double& hmax, double& nmin, double& nmax) {
-          hmin = math::min(hmin, f.h(i));
-          hmax = math::max(hmax, f.h(i));
-          nmin = math::min(nmin, f.nnb(i));
-          nmax = math::max(nmax, f.nnb(i));
+          const double h = f.h(i), nb = f.nnb(i);
+          hmin = math::min(hmin, h);
+          hmax = math::max(hmax, h);
+          nmin = math::min(nmin, nb);
+          nmax = math::max(nmax, nb);
         },
         Kokkos::Min<double>(d.h_min), Kokkos::Max<double>(d.h_max), Kokkos::Min<double>(d.nnb_min),
         Kokkos::Max<double>(d.nnb_max));
@@ -179,8 +190,8 @@ class Simulation {
   }
 
   void allocate_scratch() {
-    a_new_ = VectorView<Dim, Space>("ksph::a_new", ps_.size());
-    if (ps_.has(Scalar::ThermalRate)) rate_new_ = ScalarView<Space>("ksph::rate_new", ps_.size());
+    a_new_ = VectorView<Dim, Space>("ksph::a_new", padded(ps_.size()));
+    if (ps_.has(Scalar::ThermalRate)) rate_new_ = ScalarView<Space>("ksph::rate_new", padded(ps_.size()));
   }
 
   void predict(double dt) {
@@ -247,56 +258,129 @@ class Simulation {
     if (ps_.has(Scalar::ThermalRate)) Kokkos::deep_copy(ps_.scalar(Scalar::ThermalRate), rate_new_);
   }
 
+  // Bin + reorder, density and h, EOS, IAD, per-particle force factors, forces.
   void compute_forces() {
     const std::size_t n = ps_.size();
     const bool adaptive = opt_.smoothing == SmoothingMode::Adaptive;
-    double radius = K::radius * max_h() * (adaptive ? 1.05 : 1.0);
-    const double radius_limit = max_radius();
-    for (int attempt = 0;; ++attempt) {
-      radius = std::min(radius, radius_limit);
-      cells_.build(make_cell_grid(box_, radius, n), ps_.position(), n);
-      // Reordering costs a copy of every attribute: do it once a few per cent
-      // of the particles are out of cell order (results do not depend on it).
-      const int displaced = cells_.displaced();
-      if (displaced > 0 && displaced >= static_cast<int>(0.05 * n)) {
-        ps_.reorder(cells_.permutation());
-        cells_.mark_reordered();
-      } else if (displaced == 0) {
-        cells_.mark_reordered();
-      }
-      density_report_ =
-          density_.template solve<K>(ps_, cells_, adaptive, opt_.eta, opt_.h_tolerance, opt_.h_max_iterations,
-                                     opt_.needs_velocity_divergence(), opt_.balsara_active());
-      if (density_report_.pinned == 0 || radius >= radius_limit || attempt >= 8) break;
-      radius *= 1.5;
+    const double radius_limit = max_search_radius(box_);
+    {
+      auto scope = times_.time(Phase::Bin);
+      // Cells follow the typical support; particles with other h search their own radius.
+      cells_.build(make_cell_grid(box_, std::min(K::radius * typical_h(), radius_limit), n), ps_.position(),
+                   n);
+      // Every loop sweeps slot ranges, so the particles move into cell order
+      // whenever one of them left it (a copy of each attribute, a few per cent of a step).
+      if (cells_.displaced() > 0) ps_.reorder(cells_.permutation());
+      cells_.mark_reordered();
     }
+    {
+      auto scope = times_.time(Phase::Density);
+      with_density_scheme(opt_, [&](auto d) {
+        using D = decltype(d);
+        density_report_ = density_.template solve<K, D::div, D::curl, Shapes::density>(
+            ps_, cells_, adaptive, opt_.eta, opt_.h_tolerance, opt_.h_max_iterations,
+            radius_limit / K::radius);
+      });
+      density_iterations_ += density_report_.iterations;
+      density_visits_ += density_report_.particle_visits;
+      ++force_evaluations_;
+    }
+    if (opt_.gradient == Gradient::IAD) {
+      auto scope = times_.time(Phase::Iad);
+      compute_iad<Dim, Space, K, Shapes::density>(ps_, cells_, iad_);  // singular tau_i: kernel gradient
+    }
+    auto scope = times_.time(Phase::Force);
     update_thermodynamics(ps_, opt_);
-    if (opt_.gradient == Gradient::IAD)
-      compute_iad<Dim, Space, K>(ps_, cells_, iad_C_, iad_flag_);  // singular tau_i: kernel gradient
-    ForcePair<Dim, Space, K> pair{
-        {}, FluidViews<Dim, Space>::from(ps_), force_settings(opt_), iad_C_, iad_flag_, a_new_, rate_new_};
-    for_each_neighbor("ksph::forces", cells_, ps_.position(), pair);
+    prepare_forces(ps_, opt_, factors_);
+    reach_.build(cells_, SupportRadius{ps_.scalar(Scalar::SmoothingLength)});
+    with_force_scheme(opt_, [&](auto scheme) { force_pass<decltype(scheme)>(); });
   }
 
-  // Largest smoothing length (public: nvcc allows no device lambda in a private member).
-  double max_h() const {
-    double hmax = 0.0;
+  // Time per phase, and the density iterations over all force evaluations.
+  PhaseTimes& times() { return times_; }
+  const PhaseTimes& times() const { return times_; }
+  double mean_density_iterations() const {
+    return force_evaluations_ ? static_cast<double>(density_iterations_) / force_evaluations_ : 0.0;
+  }
+  // Density passes counted in particles (all particles = 1 per evaluation).
+  double mean_density_visits() const {
+    return force_evaluations_ ? static_cast<double>(density_visits_) / (force_evaluations_ * ps_.size())
+                              : 0.0;
+  }
+  // Bytes the run holds per particle beyond the attributes: cell list, force factors, IAD.
+  std::size_t scratch_bytes_per_particle() const {
+    const std::size_t n = std::max<std::size_t>(1, ps_.size());
+    std::size_t b = factors_.bytes_per_particle() + sizeof(Real) * (Dim + (rate_new_.extent(0) ? 1 : 0));
+    b += 2 * sizeof(int) + 2 * sizeof(Real) + sizeof(int);  // density state, bracket, active list
+    b += 2 * sizeof(int);                                   // cell index and permutation
+    b += (3 * sizeof(int) * static_cast<std::size_t>(cells_.cell_count()) + n - 1) / n;  // cell counts
+    if (opt_.gradient == Gradient::IAD) b += sizeof(Real) * (Dim * Dim + 1);
+    return b;
+  }
+
+  template <class Scheme>
+  void force_pass() {
+    using Eval = ForceEval<Dim, Space, K, typename Scheme::visc, Scheme::cond, Scheme::iad>;
+    const Eval ev{FluidViews<Dim, Space>::from(ps_),
+                  factors_,
+                  iad_,
+                  reach_.lookup(),
+                  force_settings(opt_),
+                  a_new_,
+                  rate_new_};
+    for_each_neighbor<Shapes::force>("ksph::forces", cells_, ps_.position(), ev,
+                                     ActiveSet<Space>::all(static_cast<int>(ps_.size())));
+  }
+
+  // Kernel support of each particle (the reach of its force pairs).
+  struct SupportRadius {
+    ScalarView<Space> h;
+    KOKKOS_INLINE_FUNCTION double operator()(int i) const { return K::radius * static_cast<double>(h(i)); }
+  };
+
+  // Candidates per neighbour of the last density and force passes (a diagnostic pass).
+  struct DensityReachOf {
+    ScalarView<Space> h;
+    KOKKOS_INLINE_FUNCTION double operator()(int i) const { return K::radius * static_cast<double>(h(i)); }
+    KOKKOS_INLINE_FUNCTION bool operator()(int i, int, double r2) const {
+      const double R = K::radius * static_cast<double>(h(i));
+      return r2 < R * R;
+    }
+  };
+  struct ForceReachOf {
+    ScalarView<Space> h;
+    CoordView<Dim, Space> x;
+    typename ReachMap<Dim, Space>::Lookup reach;
+    KOKKOS_INLINE_FUNCTION double operator()(int i) const {
+      double xi[Dim];
+      for (int d = 0; d < Dim; ++d) xi[d] = x(i, d);
+      return math::max(K::radius * static_cast<double>(h(i)), reach(xi));
+    }
+    KOKKOS_INLINE_FUNCTION bool operator()(int i, int j, double r2) const {
+      const double R = K::radius * static_cast<double>(math::max(h(i), h(j)));
+      return r2 < R * R;
+    }
+  };
+  std::pair<CandidateStats, CandidateStats> candidate_stats() const {
+    const auto h = ps_.scalar(Scalar::SmoothingLength);
+    const DensityReachOf dens{h};
+    const ForceReachOf force{h, ps_.position(), reach_.lookup()};
+    return {ksph::candidate_stats(cells_, ps_.position(), dens, dens),
+            ksph::candidate_stats(cells_, ps_.position(), force, force)};
+  }
+
+  // Geometric mean of h: the cell width that suits most particles.
+  double typical_h() const {
+    double sum_log = 0.0;
     const auto h = ps_.scalar(Scalar::SmoothingLength);
     Kokkos::parallel_reduce(
-        "ksph::max_h", Kokkos::RangePolicy<Space>(0, ps_.size()),
-        KOKKOS_LAMBDA(int i, double& m) { m = math::max(m, h(i)); }, Kokkos::Max<double>(hmax));
-    return hmax > 0.0 ? hmax : 1.0;
+        "ksph::typical_h", Kokkos::RangePolicy<Space>(0, ps_.size()),
+        KOKKOS_LAMBDA(int i, double& s) { s += math::log(static_cast<double>(h(i))); }, sum_log);
+    const double g = std::exp(sum_log / std::max<std::size_t>(1, ps_.size()));
+    return std::isfinite(g) && g > 0.0 ? g : 1.0;
   }
 
  private:
-  // The search radius may not exceed half a periodic box.
-  double max_radius() const {
-    double r = std::numeric_limits<double>::max();
-    for (int d = 0; d < Dim; ++d)
-      if (box_.periodic[d]) r = std::min(r, 0.5 * box_.extent[d]);
-    return r;
-  }
-
   Box<Dim> box_;
   PhysicsOptions opt_;
   Particles ps_;
@@ -305,10 +389,13 @@ class Simulation {
   DensityReport density_report_;
   VectorView<Dim, Space> a_new_;
   ScalarView<Space> rate_new_;
-  TensorView<Dim, Space> iad_C_;
-  IndexView<Space> iad_flag_;
+  IadMatrices<Dim, Space> iad_;
+  ForceFactors<Dim, Space> factors_;
+  ReachMap<Dim, Space> reach_;
   double t_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;
+  PhaseTimes times_;
+  long density_iterations_ = 0, density_visits_ = 0, force_evaluations_ = 0;
 };
 
 }  // namespace ksph

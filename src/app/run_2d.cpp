@@ -1,0 +1,6 @@
+// The 2D instantiation of the run loop (one translation unit per dimension).
+#include "app/run_dimension.hpp"
+
+namespace ksph {
+template int run_dimension<2>(SceneDoc&, Scene&, const SceneKind&, const RunRequest&);
+}

@@ -1,0 +1,52 @@
+#pragma once
+// Wall time per phase of the step, each phase also a Kokkos profiling region
+// (so Kokkos tools attribute kernels to it). A phase ends with a fence: on a
+// GPU the time is the phase's own, not the launch's.
+#include <Kokkos_Core.hpp>
+#include <array>
+#include <chrono>
+#include <string>
+
+namespace ksph {
+
+enum class Phase : int { Bin, Density, Iad, Force, Integrate, Output, Count };
+
+inline constexpr std::array<const char*, static_cast<int>(Phase::Count)> kPhaseNames = {
+    "bin_reorder", "density_h", "iad", "force", "integrate", "output"};
+
+class PhaseTimes {
+ public:
+  class Scope {
+   public:
+    Scope(PhaseTimes& t, Phase p) : t_(t), p_(p), start_(std::chrono::steady_clock::now()) {
+      Kokkos::Profiling::pushRegion(std::string("ksph::") + kPhaseNames[static_cast<int>(p)]);
+    }
+    ~Scope() {
+      Kokkos::fence();
+      Kokkos::Profiling::popRegion();
+      t_.seconds_[static_cast<int>(p_)] +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    PhaseTimes& t_;
+    Phase p_;
+    std::chrono::steady_clock::time_point start_;
+  };
+
+  Scope time(Phase p) { return Scope(*this, p); }
+  double seconds(Phase p) const { return seconds_[static_cast<int>(p)]; }
+  double total() const {
+    double s = 0.0;
+    for (double x : seconds_) s += x;
+    return s;
+  }
+  void reset() { seconds_.fill(0.0); }
+
+ private:
+  std::array<double, static_cast<int>(Phase::Count)> seconds_{};
+};
+
+}  // namespace ksph
