@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/kokkos_args.hpp"
 #include "neighbors/candidate_stats.hpp"
 #include "physics/density.hpp"
 #include "physics/kernels.hpp"
@@ -96,7 +97,10 @@ void run_case(int n, int reps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Kokkos::ScopeGuard guard(argc, argv);
+  ksph::KokkosArgs args(argc, argv);
+  Kokkos::ScopeGuard guard(args.argc(), args.argv());
+  argc = args.argc();
+  argv = args.argv();
   std::vector<int> sizes;
   for (int a = 1; a < argc; ++a) sizes.push_back(static_cast<int>(std::stod(argv[a])));
   if (sizes.empty()) sizes = {10000, 100000, 1000000};

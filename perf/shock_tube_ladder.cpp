@@ -15,10 +15,14 @@
 #include <vector>
 
 #include "analysis/shock_tube_check.hpp"
+#include "core/kokkos_args.hpp"
 #include "physics/presets.hpp"
 
 int main(int argc, char** argv) {
-  Kokkos::ScopeGuard guard(argc, argv);
+  ksph::KokkosArgs args(argc, argv);
+  Kokkos::ScopeGuard guard(args.argc(), args.argv());
+  argc = args.argc();
+  argv = args.argv();
   using namespace ksph;
   if (argc < 4) {
     std::fprintf(stderr, "usage: %s PROBLEM METHOD N_LEFT...\n", argv[0]);

@@ -12,6 +12,7 @@ endfunction()
 
 ksph_test(test_neighbors)
 ksph_test(test_loop_shapes)
+ksph_test(test_force_shapes)
 ksph_test(test_cell_list)
 
 # Bitwise reproducibility: the same digest with 1 and 2 OpenMP threads.

@@ -8,12 +8,14 @@
 #include <map>
 #include <random>
 
+#include "core/kokkos_args.hpp"
 #include "scene/uniform_box.hpp"
 #include "sim/host_copy.hpp"
 #include "sim/simulation.hpp"
 
 int main(int argc, char** argv) {
-  Kokkos::ScopeGuard guard(argc, argv);
+  ksph::KokkosArgs args(argc, argv);
+  Kokkos::ScopeGuard guard(args.argc(), args.argv());
   using namespace ksph;
   Box<2> b;
   b.lo = {0, 0}, b.extent = {1, 1}, b.periodic = {true, false}, b.wall = {false, true};

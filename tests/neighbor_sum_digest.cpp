@@ -6,6 +6,7 @@
 #include <cstring>
 #include <random>
 
+#include "core/kokkos_args.hpp"
 #include "core/particle_set.hpp"
 #include "neighbors/neighbor_loop.hpp"
 
@@ -34,7 +35,8 @@ struct KernelSum {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Kokkos::ScopeGuard guard(argc, argv);
+  ksph::KokkosArgs args(argc, argv);
+  Kokkos::ScopeGuard guard(args.argc(), args.argv());
   const int n = 20000;
   ksph::Box<D> box;
   for (int d = 0; d < D; ++d) box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = d != 1;

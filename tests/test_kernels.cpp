@@ -91,6 +91,20 @@ TYPED_TEST(KernelTest, DerivativesMatchFiniteDifferences) {
   }
 }
 
+// (1/r) dW/dr, which the pair loops use, is dW/dr over r, finite at r = 0 and zero outside.
+TYPED_TEST(KernelTest, GradientOverRMatchesDwOverR) {
+  using K = TypeParam;
+  const double h = 0.7;
+  for (double q = 0.013; q < K::radius; q += 0.0411) {
+    const double r = q * h;
+    EXPECT_NEAR(K::dw_over_r(q, 1.0 / h), K::dw(q, 1.0 / h) / r,
+                1e-12 * std::fabs(K::dw(q, 1.0 / h) / r) + 1e-14)
+        << "q = " << q;
+  }
+  EXPECT_TRUE(std::isfinite(K::dw_over_r(0.0, 1.0 / h)));
+  EXPECT_EQ(K::dw_over_r(K::radius + 0.1, 1.0 / h), 0.0);
+}
+
 TYPED_TEST(KernelTest, SmoothAtThePiecewiseJoints) {
   using K = TypeParam;
   for (double joint : {1.0, 2.0}) {

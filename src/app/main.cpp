@@ -1,5 +1,6 @@
-// ksph: the command line. Kokkos takes its own flags (--kokkos-threads=N,
-// --kokkos-num-threads=N, --kokkos-device-id=N) first; CLI11 parses the rest.
+// ksph: the command line. Kokkos takes its own flags (--kokkos-threads=N or
+// --kokkos-num-threads=N, whichever the linked Kokkos reads; --kokkos-device-id=N)
+// first; CLI11 parses the rest.
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 #include <cstdio>
@@ -10,19 +11,21 @@
 
 #include "app/default_scene.hpp"
 #include "app/run_scene.hpp"
+#include "core/kokkos_args.hpp"
 
 int main(int argc, char** argv) {
   setenv("OMP_PROC_BIND", "false", 0);  // quiet Kokkos' binding advice unless the user chose
   // Kokkos also answers a bare --help with its own text: keep --help/-h for ksph,
   // give Kokkos the rest (it removes the --kokkos-* flags it takes).
+  ksph::KokkosArgs kokkos_args(argc, argv);
   std::vector<char*> args;
   bool help = false;
   for (int a = 0; a < argc; ++a) {
-    const std::string s = argv[a];
+    const std::string s = kokkos_args.argv()[a];
     if (a > 0 && (s == "--help" || s == "-h"))
       help = true;
     else
-      args.push_back(argv[a]);
+      args.push_back(kokkos_args.argv()[a]);
   }
   int kargc = static_cast<int>(args.size());
   Kokkos::ScopeGuard kokkos(kargc, args.data());

@@ -141,7 +141,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
   JsonObject cand;
   cand.add("density", dens_stats.per_neighbour());
   cand.add("force", force_stats.per_neighbour());
-  cand.add("neighbours_per_particle", dens_stats.neighbours / s.particles().size());
+  cand.add("neighbours_per_particle", dens_stats.neighbours_per_particle);
   j.add_object("candidates_per_neighbour", cand);
   j.add("peak_rss_bytes", peak_rss_bytes());
   j.add("peak_rss_bytes_per_particle", static_cast<double>(peak_rss_bytes()) / s.particles().size());

@@ -7,10 +7,13 @@
 // own radius where h varies slowly and far only next to large-h particles.
 //
 // Build: M(C) = max R_j over coarse cell C; a particle in C reaches every cell
-// within Chebyshev distance L(C) = ceil(M(C) / width) (a mirror ghost never
-// reaches farther than its particle). Cells are grouped by L into powers of
-// two, each group's M is dilated by its bound with separable running maxima,
-// and the reach is the maximum over groups: O(cells * max L) work, no atomics.
+// closer to C than M(C) (a mirror ghost never reaches farther than its
+// particle). While the largest reach spans few cells, each cell takes the
+// maximum over the cells that reach it, with the exact cell-to-cell distance
+// (a ball). Beyond that (h varying by more than ~kBallCells), cells are grouped
+// by L(C) = ceil(M(C) / width) into powers of two and each group's M is
+// dilated by its bound with separable running maxima (a cube, coarser but
+// O(cells * max L) work). No atomics either way.
 #include <utility>
 #include <vector>
 
@@ -76,6 +79,10 @@ class ReachMap {
           lmax = level > lmax ? level : lmax;
         },
         Kokkos::Max<int>(max_level));
+    if (max_level <= kBallCells) {
+      pull_ball(g, nc, max_level);
+      return;
+    }
     auto a = a_, b = b_;
     for (int lo = 0, hi = 1;; lo = hi, hi *= 2) {  // levels (lo, hi]; the first group holds 0 and 1
       Kokkos::parallel_for(
@@ -114,6 +121,53 @@ class ReachMap {
   }
 
   const Lookup& lookup() const { return lookup_; }
+
+  static constexpr int kBallCells = 6;
+
+  // reach(C) = max M(C') over the cells C' within L cells whose distance from C is below M(C').
+  // (public for nvcc: no device lambda in a private member)
+  void pull_ball(const CellGrid<Dim>& g, const int (&nc_)[Dim], int L) {
+    int nc[Dim];
+    double w[Dim];
+    int count = 1;
+    for (int d = 0; d < Dim; ++d) nc[d] = nc_[d], w[d] = g.extent[d] / nc[d], count *= 2 * L + 1;
+    const int total = [&] {
+      int t = 1;
+      for (int d = 0; d < Dim; ++d) t *= nc[d];
+      return t;
+    }();
+    auto M = cell_max_, reach = reach_;
+    Kokkos::parallel_for(
+        "ksph::reach::ball", Kokkos::RangePolicy<Space>(0, total), KOKKOS_LAMBDA(int c) {
+          int cc[Dim];
+          for (int d = 0, r = c; d < Dim; ++d) cc[d] = r % nc[d], r /= nc[d];
+          double best = M(c);
+          for (int o = 0; o < count; ++o) {
+            int t = o, idx = 0, stride = 1;
+            double d2 = 0.0;
+            bool inside = true;
+            for (int d = 0; d < Dim; ++d) {
+              const int od = t % (2 * L + 1) - L;
+              t /= 2 * L + 1;
+              int q = cc[d] + od;
+              if (g.periodic[d]) {
+                q %= nc[d];
+                if (q < 0) q += nc[d];
+              } else if (q < 0 || q >= nc[d]) {
+                inside = false;
+              }
+              const double gap = (od > 0 ? od - 1 : (od < 0 ? -od - 1 : 0)) * w[d];
+              d2 += gap * gap;
+              idx += q * stride;
+              stride *= nc[d];
+            }
+            if (!inside) continue;
+            const double m = M(idx);
+            if (m * m > d2 && m > best) best = m;
+          }
+          reach(c) = best;
+        });
+  }
 
  private:
   Values cell_max_, a_, b_, reach_;

@@ -25,6 +25,8 @@ struct Window {
   double shift[Dim];
   double sign[Dim];
   int mirror;
+  int cell[Dim];  // the row's cell on axes 1.. (axis 0: the window spans cells)
+  int wrap[Dim];  // j's image lies `wrap` box lengths beyond j along each periodic axis
 };
 
 namespace detail {
@@ -32,7 +34,7 @@ namespace detail {
 // Cells c0..c1 along one axis hold the x_j whose image (dx = x_i + add + sign x_j) is within R.
 struct AxisImage {
   double add, sign;
-  int mirror;
+  int mirror, wrap;
   int c0, c1;
 };
 
@@ -41,20 +43,20 @@ KOKKOS_INLINE_FUNCTION int axis_images(const CellGrid<Dim>& g, int d, double xi,
                                        AxisImage (&out)[3]) {
   const double lo = g.lo[d], hi = g.lo[d] + g.extent[d];
   int k = 0;
-  auto image = [&](double add, double sign, int mirror) {
+  auto image = [&](double add, double sign, int mirror, int wrap) {
     const double centre = sign < 0.0 ? xi + add : -(xi + add);
     const double a = math::max(centre - R, lo), b = math::min(centre + R, hi);
-    if (a <= b) out[k++] = AxisImage{add, sign, mirror, g.coord(a, d), g.coord(b, d)};
+    if (a <= b) out[k++] = AxisImage{add, sign, mirror, wrap, g.coord(a, d), g.coord(b, d)};
   };
-  if (g.periodic[d]) {
-    image(-g.extent[d], -1.0, 0);
-    image(0.0, -1.0, 0);
-    image(g.extent[d], -1.0, 0);
+  if (g.periodic[d]) {  // dx = x_i - (x_j - add): the image x_j + L has add = -L
+    image(-g.extent[d], -1.0, 0, 1);
+    image(0.0, -1.0, 0, 0);
+    image(g.extent[d], -1.0, 0, -1);
   } else {
-    image(0.0, -1.0, 0);
+    image(0.0, -1.0, 0, 0);
     if (g.wall[d]) {
-      image(-2.0 * lo, 1.0, 1 << d);
-      image(-2.0 * hi, 1.0, 1 << d);
+      image(-2.0 * lo, 1.0, 1 << d, 0);
+      image(-2.0 * hi, 1.0, 1 << d, 0);
     }
   }
   return k;
@@ -80,6 +82,7 @@ KOKKOS_INLINE_FUNCTION void walk_rows(const CellGrid<Dim>& g, const Offsets& off
       w.shift[0] = xi[0] + im[t].add;
       w.sign[0] = im[t].sign;
       w.mirror = outer | im[t].mirror;
+      w.wrap[0] = im[t].wrap;
       visit(static_cast<const Window<Dim>&>(w));
     }
     w.mirror = outer;
@@ -91,7 +94,9 @@ KOKKOS_INLINE_FUNCTION void walk_rows(const CellGrid<Dim>& g, const Offsets& off
       w.shift[D] = s;
       w.sign[D] = sg;
       w.mirror = outer | im[t].mirror;
+      w.wrap[D] = im[t].wrap;
       for (int c = im[t].c0; c <= im[t].c1; ++c) {
+        w.cell[D] = c;
         const double e0 = s + sg * g.cell_lo(c, D), e1 = s + sg * g.cell_lo(c + 1, D);
         double gap =
             e0 > 0.0 && e1 > 0.0 ? math::min(e0, e1) : (e0 < 0.0 && e1 < 0.0 ? -math::max(e0, e1) : 0.0);

@@ -13,7 +13,7 @@
 namespace ksph {
 
 // d (-1)^(mirror bit d): the sign a mirror ghost's velocity component d takes.
-KOKKOS_INLINE_FUNCTION Real mirror_sign(int mirror, int d) {
+KOKKOS_FORCEINLINE_FUNCTION Real mirror_sign(int mirror, int d) {
   return ((mirror >> d) & 1) ? Real(-1) : Real(1);
 }
 
@@ -59,7 +59,7 @@ struct DensityEval {
     sum[DRhoDh] = mj * K::dw_dh(q, iv.inv_h);
     sum[Count] = Real(1);
     if constexpr (Div) {
-      const Real F = r2 > Real(0) ? K::dw(q, iv.inv_h) / r : Real(0);  // grad W = F dx
+      const Real F = K::dw_over_r(q, iv.inv_h);  // grad W = F dx
       Real vij[Dim];
       for (int d = 0; d < Dim; ++d) vij[d] = iv.v[d] - mirror_sign(mirror, d) * jv[1 + d];
       Real vdotdx = 0;
@@ -112,13 +112,18 @@ struct DensityEval {
     else
       hhi(i) = h;
     Real h_new = h * math::exp(-F / (Real(Dim) * omega));
-    const Real lo = hlo(i), up = hhi(i);
-    const bool in_bracket =
-        omega > Real(0) && h_new > lo && (up <= Real(0) || h_new < up) && math::is_finite(h_new);
-    if (!in_bracket)
-      h_new = up <= Real(0) ? Real(2) * h : (lo > Real(0) ? math::sqrt(lo * up) : Real(0.5) * up);
+    const bool newton = omega > Real(0) && math::is_finite(h_new);
     store(i, acc, omega);  // the sums at the h just used, also when h moves on
-    if (math::fabs(h_new - h) <= tol * h) {
+    // converged when the Newton step is below the tolerance (tested first: a
+    // step below the rounding of h, as in float, must not count as a bad step)
+    if (newton && math::fabs(h_new - h) <= tol * h) {
+      state(i) = 0;
+      return;
+    }
+    const Real lo = hlo(i), up = hhi(i);
+    if (!(newton && h_new > lo && (up <= Real(0) || h_new < up)))
+      h_new = up <= Real(0) ? Real(2) * h : (lo > Real(0) ? math::sqrt(lo * up) : Real(0.5) * up);
+    if (math::fabs(h_new - h) <= tol * h) {  // the bracket has closed
       state(i) = 0;
     } else if (h_new >= h_cap) {
       state(i) = h >= h_cap ? 2 : 1;  // the box cannot hold a larger support

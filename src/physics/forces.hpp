@@ -24,6 +24,7 @@ struct ClassicViscosity {};         // Monaghan & Gingold (1983)
 struct ForceSettings {
   Real beta, alpha_u, gamma;
   Formulation form;
+  Real adiabatic;  // 1: the thermal rate is du/dt (all heating), 0: the entropy's (dissipation only)
 };
 
 // Per-particle factors, computed once per step before the pair loop.
@@ -78,11 +79,12 @@ struct ForceEval {
   static constexpr int jU = jH + (classic ? 1 : 0), jP = jU + 1, jIOm = jP + 1;
   static constexpr int jMat = jU + (Cond ? 3 : 0), jOk = jMat + Dim * Dim;
   static constexpr int n_j = jMat + (IAD ? Dim * Dim + 1 : 0);
-  enum Sum { DuAdiabatic = Dim, DuVisc, DuCond };
-  static constexpr int n_sum = Dim + 2 + (Cond ? 1 : 0);
-  static constexpr int n_max = 1;  // signal velocity
+  enum Sum { Du = Dim };  // a_i (Dim), then the thermal rate's sum
+  static constexpr int n_sum = Dim + 1;
+  static constexpr int n_max = 1;          // signal velocity
+  static constexpr bool symmetric = true;  // pair_sym(): each pair once (HalfShell)
   struct I {
-    Real h, inv_h, v[Dim], rho, c, pre, g, alpha, u, P, inv_omega, ok;
+    Real m, h, inv_h, v[Dim], rho, c, pre, g, alpha, u, P, inv_omega, ok;
     Real C[IAD ? Dim * Dim : 1];
   };
 
@@ -96,6 +98,7 @@ struct ForceEval {
 
   KOKKOS_INLINE_FUNCTION I load_i(int i) const {
     I iv{};
+    iv.m = f.m(i);
     iv.h = f.h(i);
     iv.inv_h = ff.inv_h(i);
     for (int d = 0; d < Dim; ++d) iv.v[d] = f.v(i, d);
@@ -146,20 +149,24 @@ struct ForceEval {
     }
   }
 
-  KOKKOS_FORCEINLINE_FUNCTION void pair(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim], Real r2,
-                                        int mirror, Real (&sum)[n_sum], Real (&mx)[1]) const {
+  // i's side of the pair, and with Sym j's side too (both from one evaluation:
+  // the reaction is -m_i/m_j of i's momentum term, the heating uses j's factors).
+  template <bool Sym>
+  KOKKOS_FORCEINLINE_FUNCTION void evaluate(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim],
+                                            Real r2, int mirror, Real (&sum)[n_sum], Real (&mx)[1],
+                                            Real (&sum_j)[n_sum], Real (&mx_j)[1]) const {
     const Real r = math::sqrt(r2);
     const Real inv_r = r2 > Real(0) ? Real(1) / r : Real(0);
     const Real ihj = jv[jIH];
     const Real qi = r * iv.inv_h, qj = r * ihj;
-    const Real Fi = K::dw(qi, iv.inv_h), Fj = K::dw(qj, ihj);
+    const Real Gi = K::dw_over_r(qi, iv.inv_h), Gj = K::dw_over_r(qj, ihj);  // (1/r) dW/dr
     Real gi[Dim], gj[Dim];
     Real Wi = 0, Wj = 0;
     if constexpr (IAD) Wi = K::w(qi, iv.inv_h), Wj = K::w(qj, ihj);
     Real Cj[IAD ? Dim * Dim : 1];
     for (int k = 0; k < (IAD ? Dim * Dim : 0); ++k) Cj[k] = jv[jMat + k];
-    gradient(dx, Fi * inv_r, Wi, iv.C, iv.ok, 0, gi);
-    gradient(dx, Fj * inv_r, Wj, Cj, IAD ? jv[IAD ? jOk : 0] : Real(0), mirror, gj);
+    gradient(dx, Gi, Wi, iv.C, iv.ok, 0, gi);
+    gradient(dx, Gj, Wj, Cj, IAD ? jv[IAD ? jOk : 0] : Real(0), mirror, gj);
 
     Real vdotdx = 0, vgi = 0, vgj = 0;
     for (int d = 0; d < Dim; ++d) {
@@ -171,43 +178,62 @@ struct ForceEval {
     const Real vr = vdotdx * inv_r;              // v_ij . r_hat
     const Real w = vr < Real(0) ? vr : Real(0);  // approaching pairs only
     const Real mj = jv[jM], rhoj = jv[jRho], cj = jv[jC];
-    Real coef_i = iv.pre, coef_j = jv[jPre], visc_heat;  // a_i -= m_j (coef_i g_i + coef_j g_j)
+    Real coef_i = iv.pre, coef_j = jv[jPre];  // a_i -= m_j (coef_i g_i + coef_j g_j)
+    Real heat_i, heat_j;                      // viscous heating per unit partner mass
+    Real extra[Dim];                          // the classic Pi term, (gi + gj) Pi / 2
     if constexpr (!classic) {
       const Real qterm_i = Real(-0.5) * (iv.alpha * iv.c - s.beta * w) * w * iv.g;
       const Real qterm_j = Real(-0.5) * (jv[jA] * cj - s.beta * w) * w * jv[jG];
       coef_i += qterm_i, coef_j += qterm_j;
-      visc_heat = mj * qterm_i * vgi;
-      for (int d = 0; d < Dim; ++d) sum[d] = -mj * (coef_i * gi[d] + coef_j * gj[d]);
+      heat_i = qterm_i * vgi, heat_j = qterm_j * vgj;
+      for (int d = 0; d < Dim; ++d) extra[d] = Real(0);
     } else {
       const Real hbar = Real(0.5) * (iv.h + jv[jH]);
       const Real mu = hbar * w * r / (r2 + Real(0.01) * hbar * hbar);
       const Real Pi = (Real(-0.25) * (iv.alpha + jv[jA]) * (iv.c + cj) * mu + s.beta * mu * mu) /
                       (Real(0.5) * (iv.rho + rhoj));
-      visc_heat = mj * Real(0.25) * Pi * (vgi + vgj);
-      for (int d = 0; d < Dim; ++d)
-        sum[d] = -mj * (coef_i * gi[d] + coef_j * gj[d] + Real(0.5) * Pi * (gi[d] + gj[d]));
+      heat_i = heat_j = Real(0.25) * Pi * (vgi + vgj);
+      for (int d = 0; d < Dim; ++d) extra[d] = Real(0.5) * Pi * (gi[d] + gj[d]);
     }
-    sum[DuAdiabatic] = mj * iv.pre * vgi;
-    sum[DuVisc] = visc_heat;
+    for (int d = 0; d < Dim; ++d) {
+      const Real force = coef_i * gi[d] + coef_j * gj[d] + extra[d];
+      sum[d] = -mj * force;
+      if constexpr (Sym) sum_j[d] = iv.m * force;
+    }
+    Real du_i = heat_i, du_j = heat_j;
+    // adiabatic heating: a factor, not a branch (a branch on a constant stops g++ vectorising)
+    du_i += s.adiabatic * iv.pre * vgi, du_j += s.adiabatic * jv[jPre] * vgj;
     if constexpr (Cond) {
       const Real inv_rhobar = Real(2) / (iv.rho + rhoj);  // one division per pair
       const Real vsig_u = math::sqrt(math::fabs(iv.P - jv[jP]) * inv_rhobar);
-      sum[DuCond] = mj * s.alpha_u * vsig_u * (iv.u - jv[jU]) * inv_rhobar * Real(0.5) *
-                    (Fi * iv.inv_omega + Fj * jv[jIOm]);
+      const Real cond = s.alpha_u * vsig_u * (iv.u - jv[jU]) * inv_rhobar * Real(0.5) * r *
+                        (Gi * iv.inv_omega + Gj * jv[jIOm]);
+      du_i += cond, du_j -= cond;
     }
+    sum[Du] = mj * du_i;
+    if constexpr (Sym) sum_j[Du] = iv.m * du_j;
     const bool neighbour = r2 > Real(0) && (qi < Real(K::radius) || qj < Real(K::radius));
     mx[0] = neighbour ? iv.c + cj - Real(2) * w : Kokkos::reduction_identity<Real>::max();
+    if constexpr (Sym) mx_j[0] = mx[0];
+  }
+
+  KOKKOS_FORCEINLINE_FUNCTION void pair(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim], Real r2,
+                                        int mirror, Real (&sum)[n_sum], Real (&mx)[1]) const {
+    evaluate<false>(iv, jv, dx, r2, mirror, sum, mx, sum, mx);
+  }
+  KOKKOS_FORCEINLINE_FUNCTION void pair_sym(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim],
+                                            Real r2, int mirror, Real (&sum)[n_sum], Real (&mx)[1],
+                                            Real (&sum_j)[n_sum], Real (&mx_j)[1]) const {
+    evaluate<true>(iv, jv, dx, r2, mirror, sum, mx, sum_j, mx_j);
   }
 
   KOKKOS_INLINE_FUNCTION void finish(int i, const I& iv, const SumsOf<ForceEval>& acc) const {
     for (int d = 0; d < Dim; ++d) a_out(i, d) = acc.sum[d];
     if (s.form == Formulation::Energy) {
-      Real du = acc.sum[DuAdiabatic] + acc.sum[DuVisc];
-      if constexpr (Cond) du += acc.sum[DuCond];
-      rate_out(i) = du;
+      rate_out(i) = acc.sum[Du];
     } else if (s.form == Formulation::Entropy) {
       // only dissipation changes the entropic function
-      rate_out(i) = (s.gamma - Real(1)) / math::pow(iv.rho, s.gamma - Real(1)) * acc.sum[DuVisc];
+      rate_out(i) = (s.gamma - Real(1)) / math::pow(iv.rho, s.gamma - Real(1)) * acc.sum[Du];
     }
     f.vsig(i) = acc.max[0] > iv.c ? acc.max[0] : iv.c;
   }
@@ -215,7 +241,8 @@ struct ForceEval {
 
 inline ForceSettings force_settings(const PhysicsOptions& o) {
   return ForceSettings{static_cast<Real>(o.viscosity == Viscosity::None ? 0.0 : o.beta),
-                       static_cast<Real>(o.alpha_u), static_cast<Real>(o.gamma), o.formulation};
+                       static_cast<Real>(o.alpha_u), static_cast<Real>(o.gamma), o.formulation,
+                       o.formulation == Formulation::Energy ? Real(1) : Real(0)};
 }
 
 }  // namespace ksph

@@ -9,10 +9,10 @@
 namespace ksph {
 
 namespace kernel_detail {
-KOKKOS_INLINE_FUNCTION Real pow3(Real x) { return x * x * x; }
-KOKKOS_INLINE_FUNCTION Real pow4(Real x) { return x * x * x * x; }
-KOKKOS_INLINE_FUNCTION Real pow5(Real x) { return x * x * x * x * x; }
-KOKKOS_INLINE_FUNCTION Real pos(Real x) { return x > Real(0) ? x : Real(0); }
+KOKKOS_FORCEINLINE_FUNCTION Real pow3(Real x) { return x * x * x; }
+KOKKOS_FORCEINLINE_FUNCTION Real pow4(Real x) { return x * x * x * x; }
+KOKKOS_FORCEINLINE_FUNCTION Real pow5(Real x) { return x * x * x * x * x; }
+KOKKOS_FORCEINLINE_FUNCTION Real pos(Real x) { return x > Real(0) ? x : Real(0); }
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace kernel_detail
 
@@ -20,21 +20,26 @@ constexpr double kPi = 3.14159265358979323846;
 template <class Shape, int Dim>
 struct KernelBase {
   static constexpr int dim = Dim;
-  KOKKOS_INLINE_FUNCTION static Real hpow(Real inv_h) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real hpow(Real inv_h) {
     Real p = inv_h;
     for (int d = 1; d < Dim; ++d) p *= inv_h;
     return p;
   }
   // W(r, h) given q = r/h and 1/h
-  KOKKOS_INLINE_FUNCTION static Real w(Real q, Real inv_h) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real w(Real q, Real inv_h) {
     return Real(Shape::sigma) * hpow(inv_h) * Shape::f(q);
   }
   // dW/dr
-  KOKKOS_INLINE_FUNCTION static Real dw(Real q, Real inv_h) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real dw(Real q, Real inv_h) {
     return Real(Shape::sigma) * hpow(inv_h) * inv_h * Shape::df(q);
   }
+  // (1/r) dW/dr: the kernel gradient is this times dx. Wendland kernels give it
+  // as a polynomial (no division in the pair loop), B-splines divide.
+  KOKKOS_FORCEINLINE_FUNCTION static Real dw_over_r(Real q, Real inv_h) {
+    return Real(Shape::sigma) * hpow(inv_h) * inv_h * inv_h * Shape::df_over_q(q);
+  }
   // dW/dh = -(1/h) (d W + q dW/dq)
-  KOKKOS_INLINE_FUNCTION static Real dw_dh(Real q, Real inv_h) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real dw_dh(Real q, Real inv_h) {
     return -Real(Shape::sigma) * hpow(inv_h) * inv_h * (Real(Dim) * Shape::f(q) + q * Shape::df(q));
   }
 };
@@ -46,14 +51,19 @@ struct CubicSpline : KernelBase<CubicSpline<Dim>, Dim> {
   static constexpr double radius = 2.0;
   static constexpr double sigma =
       Dim == 1 ? 2.0 / 3.0 : (Dim == 2 ? 10.0 / (7.0 * kernel_detail::kPi) : 1.0 / kernel_detail::kPi);
-  KOKKOS_INLINE_FUNCTION static Real f(Real q) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real f(Real q) {
     using namespace kernel_detail;
     return Real(0.25) * pow3(pos(Real(2.0) - q)) - pow3(pos(Real(1.0) - q));
   }
-  KOKKOS_INLINE_FUNCTION static Real df(Real q) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real df(Real q) {
     using namespace kernel_detail;
     const Real a = pos(Real(2) - q), b = pos(Real(1) - q);
     return -Real(0.75) * a * a + Real(3.0) * b * b;
+  }
+  KOKKOS_FORCEINLINE_FUNCTION static Real df_over_q(Real q) {  // -3 + 9/4 q inside q < 1
+    using namespace kernel_detail;
+    const Real a = pos(Real(2) - q);
+    return q < Real(1) ? Real(-3) + Real(2.25) * q : Real(-0.75) * a * a / q;
   }
 };
 
@@ -65,15 +75,18 @@ struct QuinticSpline : KernelBase<QuinticSpline<Dim>, Dim> {
   static constexpr double sigma =
       Dim == 1 ? 1.0 / 120.0
                : (Dim == 2 ? 7.0 / (478.0 * kernel_detail::kPi) : 1.0 / (120.0 * kernel_detail::kPi));
-  KOKKOS_INLINE_FUNCTION static Real f(Real q) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real f(Real q) {
     using namespace kernel_detail;
     return pow5(pos(Real(3.0) - q)) - Real(6.0) * pow5(pos(Real(2.0) - q)) +
            Real(15.0) * pow5(pos(Real(1.0) - q));
   }
-  KOKKOS_INLINE_FUNCTION static Real df(Real q) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real df(Real q) {
     using namespace kernel_detail;
     return -Real(5.0) * pow4(pos(Real(3.0) - q)) + Real(30.0) * pow4(pos(Real(2.0) - q)) -
            Real(75.0) * pow4(pos(Real(1.0) - q));
+  }
+  KOKKOS_FORCEINLINE_FUNCTION static Real df_over_q(Real q) {  // df vanishes linearly at q = 0
+    return q > Real(0) ? df(q) / q : Real(0);
   }
 };
 
@@ -86,7 +99,7 @@ struct WendlandC2 : KernelBase<WendlandC2<Dim>, Dim> {
   static constexpr double sigma =
       Dim == 1 ? (5.0 / 4.0) / 2.0
                : (Dim == 2 ? (7.0 / kernel_detail::kPi) / 4.0 : (21.0 / (2.0 * kernel_detail::kPi)) / 8.0);
-  KOKKOS_INLINE_FUNCTION static Real f(Real q) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real f(Real q) {
     using namespace kernel_detail;
     const Real x = Real(0.5) * q, a = pos(Real(1) - x);
     if constexpr (Dim == 1)
@@ -94,13 +107,21 @@ struct WendlandC2 : KernelBase<WendlandC2<Dim>, Dim> {
     else
       return pow4(a) * (Real(1.0) + Real(4.0) * x);
   }
-  KOKKOS_INLINE_FUNCTION static Real df(Real q) {  // d f / d q
+  KOKKOS_FORCEINLINE_FUNCTION static Real df(Real q) {  // d f / d q
     using namespace kernel_detail;
     const Real x = Real(0.5) * q, a = pos(Real(1) - x);
     if constexpr (Dim == 1)
       return Real(0.5) * (-Real(12.0) * x * a * a);
     else
       return Real(0.5) * (-Real(20.0) * x * pow3(a));
+  }
+  KOKKOS_FORCEINLINE_FUNCTION static Real df_over_q(Real q) {  // x = q / 2 divides out
+    using namespace kernel_detail;
+    const Real a = pos(Real(1) - Real(0.5) * q);
+    if constexpr (Dim == 1)
+      return Real(-3) * a * a;
+    else
+      return Real(-5) * pow3(a);
   }
 };
 
@@ -112,7 +133,7 @@ struct WendlandC4 : KernelBase<WendlandC4<Dim>, Dim> {
   static constexpr double sigma =
       Dim == 1 ? (3.0 / 2.0) / 2.0
                : (Dim == 2 ? (9.0 / kernel_detail::kPi) / 4.0 : (495.0 / (32.0 * kernel_detail::kPi)) / 8.0);
-  KOKKOS_INLINE_FUNCTION static Real f(Real q) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real f(Real q) {
     using namespace kernel_detail;
     const Real x = Real(0.5) * q, a = pos(Real(1) - x);
     if constexpr (Dim == 1)
@@ -120,13 +141,21 @@ struct WendlandC4 : KernelBase<WendlandC4<Dim>, Dim> {
     else
       return pow3(a) * pow3(a) * (Real(1.0) + Real(6.0) * x + Real(35.0) / Real(3.0) * x * x);
   }
-  KOKKOS_INLINE_FUNCTION static Real df(Real q) {
+  KOKKOS_FORCEINLINE_FUNCTION static Real df(Real q) {
     using namespace kernel_detail;
     const Real x = Real(0.5) * q, a = pos(Real(1) - x);
     if constexpr (Dim == 1)
       return Real(0.5) * (-Real(14.0) * x * (Real(1.0) + Real(4.0) * x) * pow4(a));
     else
       return Real(0.5) * (-Real(56.0) / Real(3.0) * x * (Real(1.0) + Real(5.0) * x) * pow5(a));
+  }
+  KOKKOS_FORCEINLINE_FUNCTION static Real df_over_q(Real q) {  // x = q / 2 divides out
+    using namespace kernel_detail;
+    const Real x = Real(0.5) * q, a = pos(Real(1) - x);
+    if constexpr (Dim == 1)
+      return Real(-3.5) * (Real(1) + Real(4) * x) * pow4(a);
+    else
+      return Real(-14) / Real(3) * (Real(1) + Real(5) * x) * pow5(a);
   }
 };
 

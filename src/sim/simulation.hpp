@@ -296,6 +296,9 @@ class Simulation {
     with_force_scheme(opt_, [&](auto scheme) { force_pass<decltype(scheme)>(); });
   }
 
+  // Slabs of the last half-shell force pass (0: it ran gather-style).
+  int force_slabs() const { return pair_scratch_.slabs; }
+
   // Time per phase, and the density iterations over all force evaluations.
   PhaseTimes& times() { return times_; }
   const PhaseTimes& times() const { return times_; }
@@ -329,7 +332,7 @@ class Simulation {
                   a_new_,
                   rate_new_};
     for_each_neighbor<Shapes::force>("ksph::forces", cells_, ps_.position(), ev,
-                                     ActiveSet<Space>::all(static_cast<int>(ps_.size())));
+                                     ActiveSet<Space>::all(static_cast<int>(ps_.size())), &pair_scratch_);
   }
 
   // Kernel support of each particle (the reach of its force pairs).
@@ -365,8 +368,9 @@ class Simulation {
     const auto h = ps_.scalar(Scalar::SmoothingLength);
     const DensityReachOf dens{h};
     const ForceReachOf force{h, ps_.position(), reach_.lookup()};
-    return {ksph::candidate_stats(cells_, ps_.position(), dens, dens),
-            ksph::candidate_stats(cells_, ps_.position(), force, force)};
+    const int stride = ps_.size() > 100000 ? 16 : 1;  // a sample is enough for a ratio
+    return {ksph::candidate_stats(cells_, ps_.position(), dens, dens, stride),
+            ksph::candidate_stats(cells_, ps_.position(), force, force, stride)};
   }
 
   // Geometric mean of h: the cell width that suits most particles.
@@ -392,6 +396,7 @@ class Simulation {
   IadMatrices<Dim, Space> iad_;
   ForceFactors<Dim, Space> factors_;
   ReachMap<Dim, Space> reach_;
+  PairScratch<Space> pair_scratch_;
   double t_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;
   PhaseTimes times_;

@@ -1,0 +1,113 @@
+// The force and thermal rates do not depend on the loop shape: the half shell
+// (each pair once, reactions scattered), the gather windows, the compacted list
+// and the GPU team shape give the same accelerations, rates and signal speeds
+// (to round-off) for each compiled force scheme, with periodic axes, walls and
+// h varying across the box.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "physics/presets.hpp"
+#include "scene/uniform_box.hpp"
+#include "sim/host_copy.hpp"
+#include "sim/simulation.hpp"
+
+namespace ksph {
+namespace {
+
+template <int Dim>
+InitialConditions<Dim> clumpy_box(bool walls) {
+  Box<Dim> b;
+  for (int d = 0; d < Dim; ++d)
+    b.lo[d] = 0, b.extent[d] = 1, b.periodic[d] = !walls || d > 0, b.wall[d] = walls && d == 0;
+  auto ic = make_uniform_box<Dim>(b, Dim == 2 ? 40 : 24, 1.0, 1.0, Placement::Jittered, 0.4, 11, 1.4);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> N(0.0, 0.4);
+  for (std::size_t i = 0; i < ic.size(); ++i) {
+    for (int d = 0; d < Dim; ++d) ic.v[i][d] = N(rng);
+    // a dense, hot blob in one corner: h varies by ~2x across the box
+    double r2 = 0;
+    for (int d = 0; d < Dim; ++d) r2 += (ic.x[i][d] - 0.3) * (ic.x[i][d] - 0.3);
+    ic.P[i] *= 1.0 + 9.0 * std::exp(-r2 / 0.02);
+    ic.m[i] *= 1.0 + 3.0 * std::exp(-r2 / 0.02);
+  }
+  return ic;
+}
+
+struct Forces {
+  std::vector<std::vector<double>> a;
+  std::vector<double> rate, vsig;
+};
+
+template <int Dim, class K, class Shapes>
+Forces forces_of(const InitialConditions<Dim>& ic, const PhysicsOptions& o) {
+  Simulation<Dim, K, Kokkos::DefaultExecutionSpace, Shapes> sim(ic, o);
+  if constexpr (Shapes::force == LoopShape::HalfShell)
+    EXPECT_GE(sim.force_slabs(), 4) << "the half shell ran";
+  // map back to initial order by id so every shape is compared particle by particle
+  const auto ids = host_ids(sim.particles());
+  Forces f;
+  auto by_id = [&](const std::vector<double>& v) {
+    std::vector<double> out(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) out[ids[k] - 1] = v[k];
+    return out;
+  };
+  for (int d = 0; d < Dim; ++d)
+    f.a.push_back(by_id(host_component(sim.particles(), Vector::Acceleration, d)));
+  if (sim.particles().has(Scalar::ThermalRate))
+    f.rate = by_id(host_scalar(sim.particles(), Scalar::ThermalRate));
+  f.vsig = by_id(host_scalar(sim.particles(), Scalar::SignalSpeed));
+  return f;
+}
+
+void expect_close(const std::vector<double>& got, const std::vector<double>& want, const char* what) {
+  ASSERT_EQ(got.size(), want.size());
+  double scale = 0;
+  for (double w : want) scale = std::max(scale, std::fabs(w));
+  ASSERT_GT(scale, 0.0) << what;
+  for (std::size_t i = 0; i < want.size(); ++i)
+    ASSERT_NEAR(got[i], want[i], 1e-10 * scale) << what << " of particle " << i;
+}
+
+template <int Dim, class K>
+void check_shapes(const PhysicsOptions& o, bool walls) {
+  const auto ic = clumpy_box<Dim>(walls);
+  const Forces ref = forces_of<Dim, K, WindowForceShapes>(ic, o);
+  for (const Forces& f :
+       {forces_of<Dim, K, DefaultShapes<Kokkos::DefaultExecutionSpace>>(ic, o),
+        forces_of<Dim, K, CompactForceShapes>(ic, o), forces_of<Dim, K, TeamShapes>(ic, o)}) {
+    for (int d = 0; d < Dim; ++d) expect_close(f.a[d], ref.a[d], "acceleration");
+    if (!ref.rate.empty()) expect_close(f.rate, ref.rate, "thermal rate");
+    expect_close(f.vsig, ref.vsig, "signal speed");
+  }
+}
+
+PhysicsOptions classic_scheme() {
+  PhysicsOptions o;
+  o.kernel = KernelType::Cubic;
+  o.formulation = Formulation::Entropy;
+  o.viscosity_switch = ViscositySwitch::None;
+  o.alpha = 0.8;
+  o.balsara = true;
+  return o;
+}
+
+TEST(ForceShapes, DefaultSchemeAgrees2D) {
+  for (bool walls : {false, true}) check_shapes<2, WendlandC4<2>>(PhysicsOptions{}, walls);
+}
+TEST(ForceShapes, DefaultSchemeAgrees3D) {
+  for (bool walls : {false, true}) check_shapes<3, WendlandC4<3>>(PhysicsOptions{}, walls);
+}
+TEST(ForceShapes, ClassicSchemeAgrees3D) { check_shapes<3, CubicSpline<3>>(classic_scheme(), true); }
+TEST(ForceShapes, SeedMethodAgrees2D) {
+  check_shapes<2, CubicSpline<2>>(seed_method(0.05, 1.4), true);  // MG83 viscosity, fixed h
+}
+TEST(ForceShapes, IadAgrees2D) {
+  PhysicsOptions o;
+  o.gradient = Gradient::IAD;
+  check_shapes<2, WendlandC4<2>>(o, true);
+}
+
+}  // namespace
+}  // namespace ksph
