@@ -75,9 +75,20 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/default_scene.hpp.in
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/default_scene.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_scene.hpp COPYONLY)
 
-add_executable(ksph src/app/main.cpp src/app/run_1d.cpp src/app/run_2d.cpp src/app/run_3d.cpp)
+set(KSPH_APP_SOURCES src/app/main.cpp src/app/run_1d.cpp src/app/run_2d.cpp src/app/run_3d.cpp)
+add_executable(ksph ${KSPH_APP_SOURCES})
 target_include_directories(ksph PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(ksph PRIVATE ksph_core CLI11::CLI11)
+
+# The same program in single precision beside the default one, so the tests
+# can state what float costs (tests/test_precision.py) and CI compiles both.
+option(KSPH_BUILD_FLOAT "Also build ksph_float (hydro in float, positions in double)" ON)
+if(KSPH_BUILD_FLOAT AND NOT KSPH_SINGLE_PRECISION)
+  add_executable(ksph_float ${KSPH_APP_SOURCES})
+  target_include_directories(ksph_float PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(ksph_float PRIVATE ksph_core CLI11::CLI11)
+  target_compile_definitions(ksph_float PRIVATE KSPH_SINGLE_PRECISION)
+endif()
 
 if(KSPH_BUILD_PERF)
   add_subdirectory(perf)

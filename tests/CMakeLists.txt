@@ -45,6 +45,13 @@ foreach(t test_check_every_shipped_scene test_bad_input_is_one_clear_line_and_no
   set_tests_properties(cli.${t} PROPERTIES LABELS "fast" TIMEOUT 900)
 endforeach()
 
+# What single precision costs (ksph against ksph_float on Sod and Sedov).
+if(TARGET ksph_float)
+  add_test(NAME precision.float_against_double COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_precision.py
+                                                    $<TARGET_FILE:ksph> $<TARGET_FILE:ksph_float> ${CMAKE_SOURCE_DIR}/inputs)
+  set_tests_properties(precision.float_against_double PROPERTIES LABELS "fast" TIMEOUT 900 ENVIRONMENT "OMP_PROC_BIND=false")
+endif()
+
 # Verification suite (label "verify"; `bash scripts/test.sh verify`).
 if(TARGET shock_tube_ladder)
   add_test(NAME verify.sod_ladder COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_ladder.py

@@ -194,6 +194,7 @@ SMALL = {  # each shipped scene at a size that runs in seconds
     "sod_3d.toml": ["--set", "initial.n_left=20"],
     "square_test_2d.toml": ["--set", "initial.n=16", "--set", "time.end=0.1"],
     "toro123_1d.toml": [],
+    "uniform_box_3d.toml": ["--set", "initial.n=12", "--set", "time.end=0.005"],
 }
 
 

@@ -35,7 +35,9 @@ int main(int argc, char** argv) {
   argc = static_cast<int>(args.size());
   argv = args.data();
   CLI::App app{"ksph: smoothed particle hydrodynamics on Kokkos (OpenMP or CUDA)", "ksph"};
-  app.set_version_flag("--version", std::string("ksph 0.1.0, Kokkos ") + std::to_string(KOKKOS_VERSION));
+  app.set_version_flag("--version", std::string("ksph 0.1.0 (") +
+                                        (sizeof(ksph::Real) == 8 ? "double" : "float") +
+                                        " precision), Kokkos " + std::to_string(KOKKOS_VERSION));
   app.require_subcommand(1);
   app.footer(
       "Kokkos flags (e.g. --kokkos-threads=2) go anywhere on the line.\nExit status: 0 success, 1 run "

@@ -22,7 +22,7 @@ inline long peak_rss_bytes() {
 }
 
 template <int Dim, class K>
-int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, const InitialConditions<Dim>& ic,
+int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, InitialConditions<Dim>& ic,
                    const RunRequest& req, const std::string& out) {
   namespace fs = std::filesystem;
   std::unique_ptr<Simulation<Dim, K>> sim;
@@ -30,6 +30,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
   std::vector<XdmfEntry> entries;
   if (req.restart.empty()) {
     sim = std::make_unique<Simulation<Dim, K>>(ic, scene.physics);
+    ic = InitialConditions<Dim>{ic.box};  // the particles live on the device now: free the host copy
   } else {
     const int k = snapshot_index(req.restart);
     ParticleSet<Dim> ps(snapshot_time_and_count(req.restart).second, scene.physics.required_fields());
@@ -148,8 +149,10 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
   j.add("backend", Kokkos::DefaultExecutionSpace::name());
   j.add("threads", Kokkos::DefaultExecutionSpace().concurrency());
   j.add("kokkos_version", static_cast<long>(KOKKOS_VERSION));
+  j.add("precision", std::string(sizeof(Real) == sizeof(double) ? "double" : "float"));
   j.add("active_terms", active_terms(scene.physics));
   j.add("bytes_per_particle", static_cast<long>(s.particles().bytes_per_particle()));
+  j.add("scratch_bytes_per_particle", static_cast<long>(s.scratch_bytes_per_particle()));
   j.add("restarted_from", req.restart);
   JsonObject cons;
   cons.add("mass_initial", d0.mass);
@@ -189,7 +192,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, con
 template <int Dim>
 int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunRequest& req) {
   namespace fs = std::filesystem;
-  const auto ic = kind.generator<Dim>()(doc, scene);
+  auto ic = kind.generator<Dim>()(doc, scene);
   doc.check_all_used();
   try {
     scene.physics.validate();

@@ -2,6 +2,7 @@
 #include <Kokkos_Core.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace ksph {
 
@@ -28,6 +29,9 @@ using IndexView = Kokkos::View<int*, typename Space::memory_space>;
 
 // Lanes of one 512-bit vector register.
 inline constexpr int kSimdWidth = static_cast<int>(64 / sizeof(Real));
+// The integer type of a vector loop's index: as wide as Real, or g++ sizes the
+// vectors by the narrower type and needs two registers per value (and spills).
+using LaneIndex = std::conditional_t<sizeof(Real) == 8, std::int64_t, std::int32_t>;
 // Per-particle Views that neighbour loops read hold this many entries past the
 // last particle, so a vector loop may round a window up to whole registers and
 // mask the extra lanes instead of running a scalar remainder.

@@ -112,7 +112,7 @@ class CellList {
           }
           const int idx = g.linear(c);
           cell_of(i) = idx;
-          Kokkos::atomic_increment(&counts(idx));
+          Kokkos::atomic_add(&counts(idx), 1);
         });
     Kokkos::parallel_scan(
         "ksph::cells::offset_scan", Kokkos::RangePolicy<Space>(0, nc + 1),

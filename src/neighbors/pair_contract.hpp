@@ -25,6 +25,13 @@
 // Per-particle factors belong in a pass before the loop (read as j values),
 // not in pair(). Physics choices fixed for a run are template parameters of
 // the evaluator, so the compiled loop holds only the run's terms.
+//
+// Symmetric evaluators (static constexpr bool symmetric = true) also run in
+// the half shell (each pair once) and add:
+//     void pair_sym(..., Real (&sum)[n_sum], Real (&max)[n_max],
+//                   Real (&sum_j)[n_sum], Real (&max_j)[n_max]) const;  // both sides
+//     Real* sum_target(int k) const;  // where sum k may accumulate (or nullptr)
+//     Real* max_target(int k) const;  // finish() must accept its sums from there
 #include <type_traits>
 
 #include "core/types.hpp"

@@ -23,7 +23,8 @@
 
 namespace ksph {
 
-// Per-particle sums the half shell accumulates between its slabs.
+// Per-particle sums the half shell accumulates between its slabs, for the sums
+// an evaluator has no place of its own for (its sum_target() is null).
 template <class Space>
 struct PairScratch {
   Kokkos::View<Real**, Kokkos::LayoutLeft, typename Space::memory_space> sums;
@@ -64,11 +65,11 @@ inline void window_sums_sym(const Eval& ev, const typename Eval::I& iv,
   double sh[Dim], sg[Dim];
   for (int d = 0; d < Dim; ++d) lx[d] = xp[d], sh[d] = w.shift[d], sg[d] = w.sign[d];
   const int mirror = w.mirror;
-  const std::int64_t b = begin, e = w.end, ee = b + (e - b + kSimdWidth - 1) / kSimdWidth * kSimdWidth;
+  const LaneIndex b = begin, e = w.end, ee = b + (e - b + kSimdWidth - 1) / kSimdWidth * kSimdWidth;
   const typename Eval::I ivl = iv;
   KSPH_DECLARE_ACCUMULATORS
   KSPH_SIMD_REDUCE
-  for (std::int64_t j = b; j < ee; ++j) {
+  for (LaneIndex j = b; j < ee; ++j) {
     Real dx[Dim];
     Real r2 = 0;
     for (int d = 0; d < Dim; ++d) {
@@ -82,21 +83,13 @@ inline void window_sums_sym(const Eval& ev, const typename Eval::I& iv,
     Real cs[NS], cm[C::NM1], cj[NS], cmj[C::NM1];
     ev.pair_sym(ivl, jv, dx, r2, mirror, cs, cm, cj, cmj);
     KSPH_ALL_SUMS
-#define KSPH_SCATTER_SUM(k) \
-  if constexpr (NS > k)     \
-    if (!Masked || live) o##k[j] += m ? cj[k] : Real(0);
-#define KSPH_SCATTER_MAX(k) \
-  if constexpr (NM > k)     \
-    if (!Masked || live) q##k[j] = m && cmj[k] > q##k[j] ? cmj[k] : q##k[j];
-    KSPH_SCATTER_SUM(0)
-    KSPH_SCATTER_SUM(1)
-    KSPH_SCATTER_SUM(2)
-    KSPH_SCATTER_SUM(3)
-    KSPH_SCATTER_SUM(4)
-    KSPH_SCATTER_SUM(5)
-    KSPH_SCATTER_SUM(6)
-    KSPH_SCATTER_SUM(7) KSPH_SCATTER_SUM(8) KSPH_SCATTER_SUM(9) KSPH_SCATTER_SUM(10) KSPH_SCATTER_SUM(11)
-        KSPH_SCATTER_MAX(0) KSPH_SCATTER_MAX(1)
+// clang-format off
+#define KSPH_SCATTER_SUM(k) if constexpr (NS > k) if (!Masked || live) o##k[j] += m ? cj[k] : Real(0);
+#define KSPH_SCATTER_MAX(k) if constexpr (NM > k) if (!Masked || live) q##k[j] = m && cmj[k] > q##k[j] ? cmj[k] : q##k[j];
+    KSPH_SCATTER_SUM(0) KSPH_SCATTER_SUM(1) KSPH_SCATTER_SUM(2) KSPH_SCATTER_SUM(3) KSPH_SCATTER_SUM(4)
+    KSPH_SCATTER_SUM(5) KSPH_SCATTER_SUM(6) KSPH_SCATTER_SUM(7) KSPH_SCATTER_SUM(8) KSPH_SCATTER_SUM(9)
+    KSPH_SCATTER_SUM(10) KSPH_SCATTER_SUM(11) KSPH_SCATTER_MAX(0) KSPH_SCATTER_MAX(1)
+    // clang-format on
 #undef KSPH_SCATTER_SUM
 #undef KSPH_SCATTER_MAX
   }
@@ -126,13 +119,21 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
     return;
   }
   scratch.slabs = K;
-  scratch.reserve(n, NCOL);
+  // the sums accumulate where the evaluator finishes them (sum_target / max_target),
+  // in scratch columns where it has no such place
   Real* out[NCOL];
-  for (int k = 0; k < NCOL; ++k) out[k] = scratch.sums.data() + k * scratch.sums.stride(1);
-  const auto sums = scratch.sums;
+  for (int k = 0; k < NCOL; ++k)
+    out[k] = k < NS ? ev.sum_target(k) : (k - NS < NM ? ev.max_target(k - NS) : nullptr);
+  bool need_scratch = false;
+  for (int k = 0; k < NS + NM; ++k) need_scratch = need_scratch || !out[k];
+  if (need_scratch) {
+    scratch.reserve(n, NCOL);
+    for (int k = 0; k < NS + NM; ++k)
+      if (!out[k]) out[k] = scratch.sums.data() + k * scratch.sums.stride(1);
+  }
   Kokkos::parallel_for(name + "::zero", Kokkos::RangePolicy<Space>(0, n), [=](int i) {
-    for (int k = 0; k < NS; ++k) sums(i, k) = Real(0);
-    for (int k = NS; k < NCOL; ++k) sums(i, k) = Kokkos::reduction_identity<Real>::max();
+    for (int k = 0; k < NS; ++k) out[k][i] = Real(0);
+    for (int k = NS; k < NS + NM; ++k) out[k][i] = Kokkos::reduction_identity<Real>::max();
   });
   int stride = 1;  // cells per step along the slab axis
   for (int d = 0; d < a; ++d) stride *= g.n[d];
@@ -189,8 +190,8 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
   }
   Kokkos::parallel_for(name + "::finish", Kokkos::RangePolicy<Space>(0, n), [=](int i) {
     SumsOf<Eval> acc;
-    for (int k = 0; k < NS; ++k) acc.sum[k] = sums(i, k);
-    for (int k = 0; k < NM; ++k) acc.max[k] = sums(i, NS + k);
+    for (int k = 0; k < NS; ++k) acc.sum[k] = out[k][i];
+    for (int k = 0; k < NM; ++k) acc.max[k] = out[NS + k][i];
     ev.finish(i, ev.load_i(i), acc);
   });
 }

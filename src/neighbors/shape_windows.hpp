@@ -22,30 +22,25 @@ namespace ksph {
 namespace detail {
 
 // Adds lane k's contribution to accumulator s<k> / x<k> when the evaluator has it.
-#define KSPH_ADD_SUM(k) \
-  if constexpr (NS > k) s##k += m ? cs[k] : Real(0);
-#define KSPH_ADD_MAX(k) \
-  if constexpr (NM > k) x##k = m && cm[k] > x##k ? cm[k] : x##k;
-#define KSPH_ALL_SUMS \
-  KSPH_ADD_SUM(0)     \
-  KSPH_ADD_SUM(1)     \
-  KSPH_ADD_SUM(2)     \
-  KSPH_ADD_SUM(3)     \
-  KSPH_ADD_SUM(4)     \
-  KSPH_ADD_SUM(5)     \
-  KSPH_ADD_SUM(6)     \
-  KSPH_ADD_SUM(7)     \
-  KSPH_ADD_SUM(8) KSPH_ADD_SUM(9) KSPH_ADD_SUM(10) KSPH_ADD_SUM(11) KSPH_ADD_MAX(0) KSPH_ADD_MAX(1)
-#define KSPH_DECLARE_ACCUMULATORS                                                                        \
-  Real s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0, s8 = 0, s9 = 0, s10 = 0, s11 = 0; \
+// clang-format off
+#define KSPH_ADD_SUM(k) if constexpr (NS > k) s##k += m ? cs[k] : Real(0);
+#define KSPH_ADD_MAX(k) if constexpr (NM > k) x##k = m && cm[k] > x##k ? cm[k] : x##k;
+#define KSPH_ALL_SUMS                                                                          \
+  KSPH_ADD_SUM(0) KSPH_ADD_SUM(1) KSPH_ADD_SUM(2) KSPH_ADD_SUM(3) KSPH_ADD_SUM(4)             \
+  KSPH_ADD_SUM(5) KSPH_ADD_SUM(6) KSPH_ADD_SUM(7) KSPH_ADD_SUM(8) KSPH_ADD_SUM(9)             \
+  KSPH_ADD_SUM(10) KSPH_ADD_SUM(11) KSPH_ADD_MAX(0) KSPH_ADD_MAX(1)
+#define KSPH_DECLARE_ACCUMULATORS                                                              \
+  Real s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0, s8 = 0, s9 = 0,        \
+       s10 = 0, s11 = 0;                                                                       \
   Real x0 = Kokkos::reduction_identity<Real>::max(), x1 = x0;
-#define KSPH_STORE_ACCUMULATORS(acc)                                                   \
-  {                                                                                    \
-    const Real t_[kMaxSums] = {s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11};      \
-    const Real u_[kMaxMaxes] = {x0, x1};                                               \
-    for (int k = 0; k < NS; ++k) acc.sum[k] += t_[k];                                  \
-    for (int k = 0; k < NM; ++k) acc.max[k] = acc.max[k] < u_[k] ? u_[k] : acc.max[k]; \
+#define KSPH_STORE_ACCUMULATORS(acc)                                                           \
+  {                                                                                            \
+    const Real t_[kMaxSums] = {s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11};              \
+    const Real u_[kMaxMaxes] = {x0, x1};                                                       \
+    for (int k = 0; k < NS; ++k) acc.sum[k] += t_[k];                                          \
+    for (int k = 0; k < NM; ++k) acc.max[k] = acc.max[k] < u_[k] ? u_[k] : acc.max[k];         \
   }
+// clang-format on
 
 // One window, vectorised: lanes past the window's end read the next slots (the
 // Views are padded) and are masked off, so every window is whole registers.
@@ -62,12 +57,11 @@ inline void window_sums(const Eval& ev, const typename Eval::I& iv,
   double sh[Dim], sg[Dim];
   for (int d = 0; d < Dim; ++d) lx[d] = xp[d], sh[d] = w.shift[d], sg[d] = w.sign[d];
   const int mirror = w.mirror;
-  // 64-bit indices: with an int index g++ picks 16 lanes (two registers per double) and spills
-  const std::int64_t b = w.begin, e = w.end, ee = b + (e - b + kSimdWidth - 1) / kSimdWidth * kSimdWidth;
+  const LaneIndex b = w.begin, e = w.end, ee = b + (e - b + kSimdWidth - 1) / kSimdWidth * kSimdWidth;
   const typename Eval::I ivl = iv;  // a local copy: loads from a reference can block vectorisation
   KSPH_DECLARE_ACCUMULATORS
   KSPH_SIMD_REDUCE
-  for (std::int64_t j = b; j < ee; ++j) {
+  for (LaneIndex j = b; j < ee; ++j) {
     Real dx[Dim];
     Real r2 = 0;
     for (int d = 0; d < Dim; ++d) {
@@ -89,8 +83,8 @@ template <int Dim>
 struct CompactBuffer {
   static constexpr int capacity = 512;
   int n = 0;
-  std::int64_t slot[capacity + kSimdWidth];  // 64-bit lanes, as in window_sums
-  std::int64_t mirror[capacity + kSimdWidth];
+  LaneIndex slot[capacity + kSimdWidth];  // lane-wide integers, as in window_sums
+  LaneIndex mirror[capacity + kSimdWidth];
   Real dx[Dim][capacity + kSimdWidth];
 };
 
@@ -99,22 +93,22 @@ inline void list_sums(const Eval& ev, const typename Eval::I& iv, const Real* co
                       CompactBuffer<Dim>& buf, SumsOf<Eval>& acc) {
   using C = Counts<Eval>;
   constexpr int NS = C::NS, NM = C::NM, NJ = C::NJ;
-  const std::int64_t n = buf.n, nn = (n + kSimdWidth - 1) / kSimdWidth * kSimdWidth;
-  for (std::int64_t t = n; t < nn; ++t) {  // padding lanes: a valid slot, masked off
+  const LaneIndex n = buf.n, nn = (n + kSimdWidth - 1) / kSimdWidth * kSimdWidth;
+  for (LaneIndex t = n; t < nn; ++t) {  // padding lanes: a valid slot, masked off
     buf.slot[t] = buf.slot[0], buf.mirror[t] = 0;
     for (int d = 0; d < Dim; ++d) buf.dx[d][t] = Real(0);
   }
   const Real* lp[C::NJ1];
   for (int k = 0; k < NJ; ++k) lp[k] = jp[k];
-  const std::int64_t* slots = buf.slot;
-  const std::int64_t* mirrors = buf.mirror;
+  const LaneIndex* slots = buf.slot;
+  const LaneIndex* mirrors = buf.mirror;
   const Real* dxs[Dim];
   for (int d = 0; d < Dim; ++d) dxs[d] = buf.dx[d];
   const typename Eval::I ivl = iv;
   KSPH_DECLARE_ACCUMULATORS
   KSPH_SIMD_REDUCE
-  for (std::int64_t t = 0; t < nn; ++t) {
-    const std::int64_t j = slots[t];
+  for (LaneIndex t = 0; t < nn; ++t) {
+    const LaneIndex j = slots[t];
     Real dx[Dim];
     Real r2 = 0;
     for (int d = 0; d < Dim; ++d) {

@@ -133,6 +133,14 @@ struct ForceEval {
     return iad.ok.data();
   }
 
+  // Where the half shell may accumulate the sums before finish(): the outputs
+  // themselves (finish() then rewrites them in place), so no scratch is needed.
+  Real* sum_target(int k) const {
+    if (k < Dim) return a_out.data() + k * a_out.stride(1);
+    return rate_out.extent(0) ? rate_out.data() : nullptr;
+  }
+  Real* max_target(int) const { return f.vsig.data(); }
+
   // grad_k W_ij for the kernel of particle k: the kernel gradient F dx / r, or
   // IAD's -W C_k dx where C_k is invertible (a mirror ghost's matrix is its
   // source's, reflected: entry (a, b) flips sign when one of a, b is mirrored).

@@ -314,10 +314,12 @@ class Simulation {
   std::size_t scratch_bytes_per_particle() const {
     const std::size_t n = std::max<std::size_t>(1, ps_.size());
     std::size_t b = factors_.bytes_per_particle() + sizeof(Real) * (Dim + (rate_new_.extent(0) ? 1 : 0));
-    b += 2 * sizeof(int) + 2 * sizeof(Real) + sizeof(int);  // density state, bracket, active list
-    b += 2 * sizeof(int);                                   // cell index and permutation
+    b += 2 * sizeof(int);                                                  // density state and active list
+    if (opt_.smoothing == SmoothingMode::Adaptive) b += 2 * sizeof(Real);  // Newton bracket
+    b += 2 * sizeof(int) + sizeof(double);  // cell index, permutation, reorder buffer
     b += (3 * sizeof(int) * static_cast<std::size_t>(cells_.cell_count()) + n - 1) / n;  // cell counts
     if (opt_.gradient == Gradient::IAD) b += sizeof(Real) * (Dim * Dim + 1);
+    b += sizeof(Real) * pair_scratch_.sums.extent(1);  // half-shell sums without a place of their own
     return b;
   }
 
