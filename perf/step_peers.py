@@ -98,7 +98,8 @@ Scheduler:
 def sphexa(binary, prop, n, threads, work):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false")
     cmd = ["mpirun", "--allow-run-as-root", "--bind-to", "none", "-np", "1", binary, "--init", "sedov", "-n", str(n),
-           "-s", "40", "--prop", prop]
+           "-s", "40", "--prop", prop,
+           "--ascii"]  # a build without H5Part has no HDF5 writer; nothing is written unless -w is given
     p, kb = peak_rss_kb(cmd, cwd=work, env=env)
     if p.returncode != 0:
         sys.exit(f"sphexa failed:\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")

@@ -40,9 +40,9 @@ struct Forces {
   std::vector<double> rate, vsig;
 };
 
-template <int Dim, class K, class Shapes>
+template <int Dim, class K, class Shapes, class Space = Kokkos::DefaultHostExecutionSpace>
 Forces forces_of(const InitialConditions<Dim>& ic, const PhysicsOptions& o) {
-  Simulation<Dim, K, Kokkos::DefaultExecutionSpace, Shapes> sim(ic, o);
+  Simulation<Dim, K, Space, Shapes> sim(ic, o);
   if constexpr (Shapes::force == LoopShape::HalfShell)
     EXPECT_GE(sim.force_slabs(), 4) << "the half shell ran";
   // map back to initial order by id so every shape is compared particle by particle
@@ -73,10 +73,13 @@ void expect_close(const std::vector<double>& got, const std::vector<double>& wan
 template <int Dim, class K>
 void check_shapes(const PhysicsOptions& o, bool walls) {
   const auto ic = clumpy_box<Dim>(walls);
+  // the CPU shapes on the host; the default and the GPU shape on the default
+  // space (on a CUDA build: the device)
+  using Device = Kokkos::DefaultExecutionSpace;
   const Forces ref = forces_of<Dim, K, WindowForceShapes>(ic, o);
   for (const Forces& f :
-       {forces_of<Dim, K, DefaultShapes<Kokkos::DefaultExecutionSpace>>(ic, o),
-        forces_of<Dim, K, CompactForceShapes>(ic, o), forces_of<Dim, K, TeamShapes>(ic, o)}) {
+       {forces_of<Dim, K, DefaultShapes<Device>, Device>(ic, o), forces_of<Dim, K, CompactForceShapes>(ic, o),
+        forces_of<Dim, K, TeamShapes, Device>(ic, o)}) {
     for (int d = 0; d < Dim; ++d) expect_close(f.a[d], ref.a[d], "acceleration");
     if (!ref.rate.empty()) expect_close(f.rate, ref.rate, "thermal rate");
     expect_close(f.vsig, ref.vsig, "signal speed");

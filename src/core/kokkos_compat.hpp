@@ -4,6 +4,15 @@
 // (without an Experimental alias), so kernels call ksph::math::* instead.
 #include <Kokkos_Core.hpp>
 
+// Before a host-device template that calls a functor it is given: the host
+// loop shapes pass host-only lambdas, and nvcc would warn that the device
+// side of the template calls a host function (it is never called there).
+#if defined(__CUDACC__) && !defined(__clang__)
+#define KSPH_EXEC_CHECK_DISABLE _Pragma("nv_exec_check_disable")
+#else
+#define KSPH_EXEC_CHECK_DISABLE
+#endif
+
 namespace ksph::math {
 
 #if KOKKOS_VERSION >= 40000

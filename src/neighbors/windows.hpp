@@ -65,6 +65,7 @@ KOKKOS_INLINE_FUNCTION int axis_images(const CellGrid<Dim>& g, int d, double xi,
 // Rows: axes Dim-1 .. 1 pick cells (pruned by the distance of their image from
 // x_i across the row), axis 0 cuts the window. `rest` is the linear index of
 // the cells chosen so far; `eps` widens every test by round-off.
+KSPH_EXEC_CHECK_DISABLE
 template <int Dim, int D, class Offsets, class Visit>
 KOKKOS_INLINE_FUNCTION void walk_rows(const CellGrid<Dim>& g, const Offsets& offsets, const double (&xi)[Dim],
                                       double R2, double perp2, int rest, double eps, Window<Dim>& w,
@@ -114,6 +115,7 @@ KOKKOS_INLINE_FUNCTION void walk_rows(const CellGrid<Dim>& g, const Offsets& off
 
 // Calls visit(const Window<Dim>&) for every window of candidates within R of xi.
 // A candidate in a window may still be farther than R: the caller tests r < R.
+KSPH_EXEC_CHECK_DISABLE
 template <int Dim, class Offsets, class Visit>
 KOKKOS_INLINE_FUNCTION void for_each_window(const CellGrid<Dim>& g, const Offsets& offsets,
                                             const double (&xi)[Dim], double R, Visit&& visit) {
