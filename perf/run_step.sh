@@ -52,7 +52,7 @@ PY
 for t in $threads; do
   for n in "${boxes[@]}"; do
     for prec in double float; do
-      for scheme in default classic; do ksph_case $prec $scheme box $n "$t" uniform_box_3d.toml --set time.end=0.01; done
+      for scheme in default classic; do ksph_case $prec $scheme box $n "$t" uniform_box_3d.toml --set time.end=0.04; done
     done
   done
   for n in "${sedovs[@]}"; do

@@ -63,7 +63,7 @@ def swift(binary, scheme, n, threads, work):
   UnitTemp_in_cgs: 1
 TimeIntegration:
   time_begin: 0.
-  time_end: 0.01
+  time_end: 0.04
   dt_min: 1e-9
   dt_max: 1e-2
 Snapshots:

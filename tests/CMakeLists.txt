@@ -45,6 +45,14 @@ foreach(t test_check_every_shipped_scene test_bad_input_is_one_clear_line_and_no
   set_tests_properties(cli.${t} PROPERTIES LABELS "fast" TIMEOUT 900)
 endforeach()
 
+# Output under a full disk: injected ENOSPC at each kind of write, and a real tmpfs when root.
+foreach(t test_first_snapshot_fails test_later_snapshot_fails_and_restart_goes_on test_xdmf_fails
+          test_summary_fails test_diagnostics_fails test_real_full_disk)
+  add_test(NAME output.${t} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_output_failures.py
+                                    $<TARGET_FILE:ksph> ${CMAKE_SOURCE_DIR}/inputs ${t})
+  set_tests_properties(output.${t} PROPERTIES LABELS "fast" TIMEOUT 600)
+endforeach()
+
 # What single precision costs (ksph against ksph_float on Sod and Sedov).
 if(TARGET ksph_float)
   add_test(NAME precision.float_against_double COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_precision.py

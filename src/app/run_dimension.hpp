@@ -4,6 +4,8 @@
 // (src/app/run_<d>d.cpp), so the three instantiations build in parallel.
 #include <sys/resource.h>
 
+#include <sstream>
+
 #include "app/run_scene.hpp"
 #include "io/diagnostics_csv.hpp"
 #include "io/json_writer.hpp"
@@ -109,13 +111,14 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
   if (scene.kind == "shock_tube" && scene.physics.formulation != Formulation::Isothermal) {
     const ShockTubeSetup setup = read_shock_tube(doc, scene);
     const ExactRiemann exact(setup.left, setup.right, scene.physics.gamma, setup.x0);
-    std::ofstream prof(fs::path(out) / "exact_profile.csv");
+    std::ostringstream prof;
     prof << "x,rho,v,P\n";
     for (int k = 0; k <= 2000; ++k) {
       const double x = setup.x_lo + (setup.x_hi - setup.x_lo) * k / 2000.0;
       const GasState g = exact.sample(x, s.time());
       prof << x << "," << g.rho << "," << g.v << "," << g.P << "\n";
     }
+    write_file_atomically((fs::path(out) / "exact_profile.csv").string(), prof.str(), "profile");
   }
   const long steps = s.steps() - first_step;
   JsonObject j;
@@ -166,13 +169,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
   cons.add("max_unconverged_h", max_unconverged);
   j.add_object("conservation", cons);
   j.add_object("errors", errors);
-  {
-    const std::string p = (fs::path(out) / "summary.json").string();
-    std::ofstream f(p + ".tmp");
-    f << j.str() << "\n";
-    f.close();
-    fs::rename(p + ".tmp", p);
-  }
+  write_file_atomically((fs::path(out) / "summary.json").string(), j.str() + "\n", "summary");
   std::fprintf(stderr,
                "ksph: done: %ld steps in %.2f s (%.3g particle-steps/s); wrote %d snapshots, snapshots.xmf, "
                "diagnostics.csv, summary.json in %s\n",

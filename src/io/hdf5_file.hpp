@@ -9,6 +9,12 @@
 
 namespace ksph::h5 {
 
+// HDF5 1.10's exit handler crashes on a file whose close failed (a full disk:
+// the close cannot write the metadata). ksph closes every file it opens
+// itself, so the handler has nothing to do; it is switched off before HDF5
+// starts (at static initialisation).
+inline const bool kNoExitHandler = H5dont_atexit() >= 0;
+
 class Handle {
  public:
   Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
@@ -20,6 +26,12 @@ class Handle {
     if (id_ >= 0) close_(id_);
   }
   hid_t id() const { return id_; }
+  // Closes now and says whether HDF5 could (a file's close writes its metadata).
+  bool close() {
+    const herr_t status = id_ >= 0 ? close_(id_) : 0;
+    id_ = -1;
+    return status >= 0;
+  }
 
  private:
   hid_t id_;
@@ -28,6 +40,21 @@ class Handle {
 
 inline void check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5: cannot " + what);
+}
+
+// ksph reports HDF5 failures itself, in one line; HDF5's own error stack
+// printout (dozens of lines per failure) is switched off.
+inline void quiet_errors() {
+  static const bool done = [] { return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
+  (void)done;
+}
+
+// A new file whose close also closes anything still open in it.
+inline hid_t create_file(const std::string& path) {
+  quiet_errors();
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list");
+  check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG), "set close degree");
+  return H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
 }
 
 template <class T>

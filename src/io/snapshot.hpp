@@ -3,7 +3,10 @@
 // GADGET attributes, /PartType0 with one dataset per attribute (vectors N x 3,
 // zeros in unused dimensions). Every allocated attribute is written, in memory
 // order, so a snapshot is also a bitwise restart point. Written to a temporary
-// name and renamed, so an interrupted run never leaves a truncated snapshot.
+// name, checked through close, fsync'ed and renamed (io/output_file.hpp): an
+// interrupted run or a full disk never leaves a truncated snapshot under a
+// final name, and a failed write removes its temporary file.
+#include <cerrno>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -12,6 +15,7 @@
 
 #include "core/box.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/output_file.hpp"
 #include "physics/eos.hpp"
 #include "sim/host_copy.hpp"
 
@@ -44,14 +48,20 @@ std::vector<SnapshotField> snapshot_fields(const ParticleSet<Dim, Space>& ps) {
   return f;
 }
 
+namespace detail {
+
+// The system's cause of a failed HDF5 write, where it is one a user can act on.
+inline std::string disk_cause(int e) {
+  return e == ENOSPC || e == EDQUOT || e == EIO || e == EROFS || e == EFBIG || e == EACCES ? errno_text(e)
+                                                                                           : "";
+}
+
 template <int Dim, class Space>
-void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, const Box<Dim>& box,
-                    const PhysicsOptions& opt, const SnapshotInfo& info) {
-  const std::string tmp = path + ".tmp";
+void write_snapshot_file(const std::string& path, const std::string& tmp, const ParticleSet<Dim, Space>& ps,
+                         const Box<Dim>& box, const PhysicsOptions& opt, const SnapshotInfo& info) {
   const std::size_t n = ps.size();
+  h5::Handle file(h5::create_file(tmp), H5Fclose, "create " + tmp);
   {
-    h5::Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                    "create " + tmp);
     {
       h5::Handle header(H5Gcreate2(file.id(), "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                         "create /Header");
@@ -81,6 +91,7 @@ void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, 
       h5::write_string_attribute(g, "SceneOverrides", info.scene_overrides);
       h5::write_string_attribute(g, "Code", "ksph");
     }
+    injected_fault("snapshot", path);  // tests: fail with the header written, the data not
     h5::Handle part(H5Gcreate2(file.id(), "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                     "create /PartType0");
     for (int v = 0; v < kVectorCount; ++v) {
@@ -116,8 +127,29 @@ void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, 
     h5::write_dataset<std::uint64_t>(part.id(), "ParticleIDs",
                                      std::vector<std::uint64_t>(ids.begin(), ids.end()), n, 1);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  // HDF5 may hold data and metadata in its caches until here: flush and close are checked too
+  h5::check(H5Fflush(file.id(), H5F_SCOPE_LOCAL), "flush " + tmp);
+  if (!file.close()) throw std::runtime_error("HDF5: cannot close " + tmp);
+}
+
+}  // namespace detail
+
+template <int Dim, class Space>
+void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, const Box<Dim>& box,
+                    const PhysicsOptions& opt, const SnapshotInfo& info) {
+  const std::string tmp = path + ".tmp";
+  try {
+    errno = 0;
+    detail::write_snapshot_file(path, tmp, ps, box, opt, info);
+  } catch (const OutputError&) {
+    std::remove(tmp.c_str());
+    throw;
+  } catch (const std::exception& e) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw OutputError("cannot write " + path + ": " + e.what() + detail::disk_cause(err));
+  }
+  commit_file(tmp, path);
 }
 
 // Reads a snapshot back into a particle set allocated with the physics' fields.

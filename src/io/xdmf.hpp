@@ -1,11 +1,14 @@
 #pragma once
 // snapshots.xmf: an XDMF temporal collection over every snapshot (Polyvertex
 // topology, each dataset an attribute), so ParaView opens the whole series in one step.
+// Committed like every output file (io/output_file.hpp): it is always the
+// previous complete list or the new one, and lists only complete snapshots.
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "io/output_file.hpp"
 #include "io/snapshot.hpp"
 
 namespace ksph {
@@ -18,9 +21,8 @@ struct XdmfEntry {
 
 inline void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries,
                        const std::vector<SnapshotField>& fields) {
-  const std::string tmp = path + ".tmp";
+  std::ostringstream out;
   {
-    std::ofstream out(tmp);
     out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf "
            "Version=\"2.0\">\n<Domain>\n"
         << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -44,10 +46,8 @@ inline void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& en
       out << "  </Grid>\n";
     }
     out << "</Grid>\n</Domain>\n</Xdmf>\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  write_file_atomically(path, out.str(), "xdmf");
 }
 
 }  // namespace ksph
