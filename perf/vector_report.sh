@@ -9,21 +9,23 @@ bash "$root/scripts/build.sh" --target ksph >/dev/null
 out="$root/perf/results/vector_report.txt"
 mkdir -p "$root/perf/results"
 build="$root/build/openmp"
-# the exact compile command CMake uses for run_3d.cpp, with the report added
-cmd=$(cd "$build" && make -n -B CMakeFiles/ksph.dir/src/app/run_3d.cpp.o 2>/dev/null | grep -E '(c\+\+|g\+\+).*run_3d\.cpp' | head -n 1)
-[ -n "$cmd" ] || { echo "vector_report: cannot find the compile command" >&2; exit 1; }
+# the compile command CMake uses for run_3d.cpp (its flags.make), with the report added
+flags="$build/CMakeFiles/ksph.dir/flags.make"
+get() { grep "^$1 = " "$flags" | cut -d= -f2-; }
+cxx=$(grep '^CMAKE_CXX_COMPILER:' "$build/CMakeCache.txt" | cut -d= -f2-)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-(cd "$build" && eval "${cmd/ -o */ -o $tmp/run_3d.o} -fopt-info-vec-optimized=$tmp/vec.txt" >/dev/null 2>&1)
+# shellcheck disable=SC2046
+"$cxx" $(get CXX_DEFINES) $(get CXX_INCLUDES) $(get CXX_FLAGS) -c "$root/src/app/run_3d.cpp" -o "$tmp/run_3d.o" \
+  -fopt-info-vec-optimized="$tmp/vec.txt"
 {
-  echo "# g++ $(g++ -dumpfullversion), flags: $(grep CXX_FLAGS "$build/CMakeFiles/ksph.dir/flags.make" | cut -d= -f2-)"
+  echo "# $cxx $("$cxx" -dumpfullversion), flags:$(get CXX_FLAGS)"
   echo "# loops of the CPU loop shapes that g++ vectorised in src/app/run_3d.cpp (count per source line):"
   grep -E 'shape_(windows|half_shell)\.hpp:[0-9]+:[0-9]+: optimized: loop vectorized using 64 byte vectors' "$tmp/vec.txt" |
     sed -E 's|.*/src/|src/|; s/: optimized:.*//' | sort | uniq -c
-  echo "# 512-bit instructions in each compiled pair loop of the ksph binary (3D instances):"
-  nm -C --size-sort "$build/ksph" | grep -E 'window_sums(_sym)?<.*3, ksph::(DensityEval|ForceEval)' | while read -r addr size type name; do
-    sym=$(nm "$build/ksph" | grep -i "^$addr " | awk '{print $3}' | head -n 1)
-    zmm=$(objdump -d --no-show-raw-insn "$build/ksph" --disassemble="$sym" | grep -c zmm || true)
-    printf '%6d zmm  %s\n' "$zmm" "$(echo "$name" | cut -c1-150)"
-  done
+  echo "# the ten functions of the ksph binary with the most 512-bit (zmm) instructions (the pair loops are inlined into them):"
+  objdump -d -C --no-show-raw-insn "$build/ksph" | awk '
+    /^[0-9a-f]+ <.*>:$/ { if (name != "") print n, name; name = substr($0, index($0, "<") + 1); n = 0; next }
+    /zmm/ { n++ }
+    END { if (name != "") print n, name }' | sort -rn | head -n 10 | cut -c1-220
 } | tee "$out"
