@@ -12,26 +12,19 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 import xml.etree.ElementTree as ET
 
 import h5py
 import numpy as np
+from cli_harness import expect, main
 
 KSPH, INPUTS = sys.argv[1], sys.argv[2]
 ONLY = sys.argv[3] if len(sys.argv) > 3 else None
-FAILURES = []
 
 
 def ksph(*args, cwd=None):
     return subprocess.run([KSPH, *args, "--kokkos-threads=2"], cwd=cwd, capture_output=True, text=True, timeout=600)
-
-
-def expect(cond, msg):
-    if not cond:
-        FAILURES.append(msg)
-        print("FAIL:", msg)
 
 
 def test_check_every_shipped_scene(tmp):
@@ -243,16 +236,4 @@ TESTS = [test_check_every_shipped_scene, test_bad_input_is_one_clear_line_and_no
          test_restart_is_bitwise, test_every_shipped_scene_runs, test_paraview_and_yt_open_the_output]
 
 if __name__ == "__main__":
-    ran = 0
-    for t in TESTS:
-        if ONLY and t.__name__ != ONLY:
-            continue
-        before = len(FAILURES)
-        with tempfile.TemporaryDirectory() as tmp:
-            t(tmp)
-        ran += 1
-        print(("ok  " if len(FAILURES) == before else "FAIL") + " " + t.__name__)
-    if ran == 0:
-        print("no test named", ONLY)
-        sys.exit(1)
-    sys.exit(1 if FAILURES else 0)
+    main(TESTS, ONLY)

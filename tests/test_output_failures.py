@@ -12,14 +12,13 @@ list (only complete snapshots), and a restart from the last snapshot works.
 import os
 import subprocess
 import sys
-import tempfile
 import xml.etree.ElementTree as ET
 
 import h5py
+from cli_harness import expect, main
 
 KSPH, INPUTS = sys.argv[1], sys.argv[2]
 ONLY = sys.argv[3] if len(sys.argv) > 3 else None
-FAILURES = []
 SOD = os.path.join(INPUTS, "sod_1d.toml")
 SETS = ["--set", "time.snapshots=4"]  # 5 snapshots: t = 0, 0.05, ..., 0.2
 
@@ -30,12 +29,6 @@ def ksph(*args, fail=None):
     if fail:
         env["KSPH_FAIL_WRITE"] = fail
     return subprocess.run([KSPH, *args, "--kokkos-threads=2"], capture_output=True, text=True, timeout=600, env=env)
-
-
-def expect(cond, msg):
-    if not cond:
-        FAILURES.append(msg)
-        print("FAIL:", msg)
 
 
 def snapshots(out):
@@ -155,16 +148,4 @@ TESTS = [test_first_snapshot_fails, test_later_snapshot_fails_and_restart_goes_o
          test_summary_fails, test_diagnostics_fails, test_real_full_disk]
 
 if __name__ == "__main__":
-    ran = 0
-    for t in TESTS:
-        if ONLY and t.__name__ != ONLY:
-            continue
-        before = len(FAILURES)
-        with tempfile.TemporaryDirectory() as tmp:
-            t(tmp)
-        ran += 1
-        print(("ok  " if len(FAILURES) == before else "FAIL") + " " + t.__name__)
-    if ran == 0:
-        print("no test named", ONLY)
-        sys.exit(1)
-    sys.exit(1 if FAILURES else 0)
+    main(TESTS, ONLY)
