@@ -81,26 +81,23 @@ inline void write_file_atomically(const std::string& path, const std::string& te
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw OutputError("cannot create " + tmp + errno_text(errno));
-  auto fail = [&](const std::string& what, int e) {
-    if (f) std::fclose(f);
-    std::remove(tmp.c_str());
-    throw OutputError("cannot write " + path + ": " + what + errno_text(e));
+  auto check = [&](bool ok, const char* what) {
+    if (!ok) throw OutputError("cannot write " + path + ": " + what + errno_text(errno));
   };
-  const std::size_t half = text.size() / 2;
-  if (std::fwrite(text.data(), 1, half, f) != half) fail("write failed", errno);
-  try {
+  try {  // every failure below closes and removes the temporary file
+    const std::size_t half = text.size() / 2;
+    check(std::fwrite(text.data(), 1, half, f) == half, "write failed");
     injected_fault(kind, path);
+    check(std::fwrite(text.data() + half, 1, text.size() - half, f) == text.size() - half, "write failed");
+    check(std::fflush(f) == 0, "flush failed");
+    const int closed = std::fclose(f);
+    f = nullptr;
+    check(closed == 0, "close failed");
   } catch (const OutputError&) {
-    std::fclose(f);
+    if (f) std::fclose(f);
     std::remove(tmp.c_str());
     throw;
   }
-  if (std::fwrite(text.data() + half, 1, text.size() - half, f) != text.size() - half)
-    fail("write failed", errno);
-  if (std::fflush(f) != 0) fail("flush failed", errno);
-  const int closed = std::fclose(f);
-  f = nullptr;
-  if (closed != 0) fail("close failed", errno);
   commit_file(tmp, path);
 }
 
