@@ -58,7 +58,7 @@ for t in $threads; do
   for n in "${sedovs[@]}"; do
     end=0.1
     [ "$n" -ge 100 ] && end=0.02  # 10^6 particles: the first steps only
-    for prec in double float; do ksph_case $prec default sedov $n "$t" sedov_blast_3d.toml --set time.end=$end --set time.snapshots=1; done
+    for prec in double float; do ksph_case $prec default sedov $n "$t" sedov_blast_3d.toml --set time.end=$end --set time.snapshots=1 --set physics.time_steps=global; done
   done
   [ -n "${SWIFT_GADGET2:-}" ] && $py "$root/perf/step_peers.py" swift "$SWIFT_GADGET2" classic 64 "$t" "$work" >>"$out" && tail -n 1 "$out" >&2
   [ -n "${SWIFT_SPHENIX:-}" ] && $py "$root/perf/step_peers.py" swift "$SWIFT_SPHENIX" default 64 "$t" "$work" >>"$out" && tail -n 1 "$out" >&2

@@ -36,6 +36,7 @@ ksph_test(test_conservation)
 ksph_test(test_iad)
 ksph_test(test_scene_doc)
 ksph_test(test_extreme)
+ksph_test(test_time_bins)
 # The state check's NaN tests must hold under flags that assume no NaN exists.
 ksph_test(test_state_check)
 target_compile_options(test_state_check PRIVATE -ffast-math)
@@ -43,7 +44,7 @@ target_compile_options(test_state_check PRIVATE -ffast-math)
 # End-to-end tests of the ksph program (Debian's python3 with h5py and numpy).
 find_program(KSPH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 foreach(t test_check_every_shipped_scene test_bad_input_is_one_clear_line_and_no_output test_snapshot_layout
-          test_restart_is_bitwise
+          test_restart_is_bitwise test_individual_steps_are_bitwise
           test_unstable_run_stops_with_the_last_good_state test_every_shipped_scene_runs test_paraview_and_yt_open_the_output)
   add_test(NAME cli.${t} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py $<TARGET_FILE:ksph>
                                  ${CMAKE_SOURCE_DIR}/inputs ${t})
@@ -72,6 +73,13 @@ set_tests_properties(stiff.quick PROPERTIES LABELS "fast" TIMEOUT 1200 ENVIRONME
 add_test(NAME verify.stiff COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_stiff.py $<TARGET_FILE:ksph>
                                    ${CMAKE_SOURCE_DIR}/inputs)
 set_tests_properties(verify.stiff PROPERTIES LABELS "verify" TIMEOUT 3600 ENVIRONMENT "OMP_PROC_BIND=false")
+# Individual against global time steps (and the limiter's case).
+add_test(NAME time_steps.quick COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_time_steps.py $<TARGET_FILE:ksph>
+                                       ${CMAKE_SOURCE_DIR}/inputs --quick)
+set_tests_properties(time_steps.quick PROPERTIES LABELS "fast" TIMEOUT 1200 ENVIRONMENT "OMP_PROC_BIND=false")
+add_test(NAME verify.time_steps COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_time_steps.py $<TARGET_FILE:ksph>
+                                        ${CMAKE_SOURCE_DIR}/inputs)
+set_tests_properties(verify.time_steps PROPERTIES LABELS "verify" TIMEOUT 3600 ENVIRONMENT "OMP_PROC_BIND=false")
 
 # Verification suite (label "verify"; `bash scripts/test.sh verify`).
 if(TARGET shock_tube_ladder)

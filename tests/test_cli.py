@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """End-to-end tests of the ksph program: scene validation, output layout
 (HDF5 snapshots, XDMF, diagnostics.csv, summary.json), bitwise restart
-(also after kill -9), every shipped scene at a small size, and the two real
+(also after kill -9, and under individual steps with 1 or 2 threads), every shipped scene at a small size, and the two real
 clients (ParaView's pvbatch, yt) when they are installed.
 
     test_cli.py KSPH_BINARY INPUTS_DIR [TEST_NAME]
@@ -169,6 +169,37 @@ def test_restart_is_bitwise(tmp):
     expect(len(grids) == 13, f"the restarted series lists all 13 snapshots, got {len(grids)}")
 
 
+def test_individual_steps_are_bitwise(tmp):
+    # Individual steps: a restart from a synchronised snapshot ends bitwise where
+    # the undisturbed run ends, and 1 and 2 threads give the same bits (the
+    # limiter's wake-ups, the active lists and the bins do not depend on them).
+    scene = os.path.join(INPUTS, "sedov_blast_3d.toml")
+    args = ["--set", "initial.n=14", "--set", "time.snapshots=4", "--set", "physics.time_steps=individual"]
+    full = os.path.join(tmp, "full")
+    r = ksph("run", scene, "--out", full, *args, cwd=tmp)
+    expect(r.returncode == 0, f"full run: {r.stderr}")
+    final = os.path.join(full, "snapshot_0004.h5")
+    with open(os.path.join(full, "summary.json")) as f:
+        ts = json.load(f)["time_steps"]
+    expect(ts["mode"] == "individual" and ts["update_speedup"] > 1.5,
+           f"individual steps update fewer particles than all-active steps: {ts}")
+    expect(sum(ts["particle_steps_per_bin"]) == ts["particle_updates"], "every update is one completed step")
+    with h5py.File(final, "r") as h:
+        expect("TimeBin" in h["PartType0"] and "TimeStep" in h["PartType0"], "the bins are part of the snapshot")
+    mid = os.path.join(tmp, "mid")
+    os.makedirs(mid)
+    for k in range(3):
+        shutil.copy(os.path.join(full, f"snapshot_{k:04d}.h5"), mid)
+    r = ksph("run", "--restart", os.path.join(mid, "snapshot_0002.h5"), cwd=tmp)
+    expect(r.returncode == 0, f"restart run: {r.stderr}")
+    expect_bitwise_equal(final, os.path.join(mid, "snapshot_0004.h5"), "individual steps, restart from snapshot 2")
+    one = os.path.join(tmp, "one")
+    r = subprocess.run([KSPH, "run", scene, "--out", one, *args, "--kokkos-threads=1"], cwd=tmp,
+                       capture_output=True, text=True, timeout=600)
+    expect(r.returncode == 0, f"1-thread run: {r.stderr}")
+    expect_bitwise_equal(final, os.path.join(one, "snapshot_0004.h5"), "individual steps, 1 vs 2 threads")
+
+
 def test_unstable_run_stops_with_the_last_good_state(tmp):
     # a fixed step 10x too long: the state goes bad within a few steps
     out = os.path.join(tmp, "bad")
@@ -292,7 +323,7 @@ def test_paraview_and_yt_open_the_output(tmp):
 
 
 TESTS = [test_check_every_shipped_scene, test_bad_input_is_one_clear_line_and_no_output, test_snapshot_layout,
-         test_restart_is_bitwise, test_unstable_run_stops_with_the_last_good_state, test_every_shipped_scene_runs,
+         test_restart_is_bitwise, test_individual_steps_are_bitwise, test_unstable_run_stops_with_the_last_good_state, test_every_shipped_scene_runs,
          test_paraview_and_yt_open_the_output]
 
 if __name__ == "__main__":

@@ -192,7 +192,10 @@ def noh_3d_cold(tmp):
     # pressure has no sound speed) must give what Mach ~ 1e3 (P = 1e-6) gives: the solution does
     # not depend on P as P -> 0. At 16^3 the plateau (exact 64) is ~3 spacings behind the shock
     # and reads ~16; the accuracy ladder (perf/run_accuracy.sh, noh_2d) follows the convergence.
-    runs = [Run(tmp, f"noh_{p}", "noh_3d.toml", ["initial.n=16", f"initial.P={p}", "time.snapshots=1"])
+    # Global steps, whose energy bound this is: individual steps (Noh's default)
+    # are checked against them, energy included, in tests/verify_time_steps.py.
+    runs = [Run(tmp, f"noh_{p}", "noh_3d.toml",
+                ["initial.n=16", f"initial.P={p}", "time.snapshots=1", "physics.time_steps=global"])
             for p in ("1e-12", "1e-6")]
     bad = runs[0].soundness(1e-4) + runs[1].soundness(1e-4)
     cold, warm = (r.errors.get("plateau_density", float("nan")) for r in runs)
@@ -372,7 +375,7 @@ def sedov_3d_profile(tmp):
 
 @case(quick=True)
 def noh_2d_density(tmp):
-    r = Run(tmp, "noh32", "noh_2d.toml", ["initial.n=32"])
+    r = Run(tmp, "noh32", "noh_2d.toml", ["initial.n=32", "physics.time_steps=global"])  # see noh_3d_cold
     bad = r.soundness(1e-4)
     e = r.errors.get("L1_rho", float("nan")) / 16
     if not e <= 0.21:

@@ -63,6 +63,29 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, double
   phases.add("density_iterations_per_step", s.mean_density_iterations());
   phases.add("density_visits_per_particle_step", s.mean_density_visits());
   j.add_object("phases", phases);
+  // Particle updates: particles given density, forces and a kick, summed over
+  // (sub)steps; all-active: what the same substeps would cost with every
+  // particle active (a global run takes about as many steps as the substeps).
+  JsonObject ts;
+  const long n = static_cast<long>(s.particles().size());
+  const auto& c = s.step_counts();
+  ts.add("mode", std::string(s.individual_steps() ? "individual" : "global"));
+  const long updates = s.individual_steps() ? c.updates : n * steps;
+  ts.add("particle_updates", updates);
+  ts.add("all_active_updates", n * steps);
+  ts.add("update_speedup", updates > 0 ? static_cast<double>(n * steps) / updates : 1.0);
+  if (s.individual_steps()) {
+    ts.add("limiter", scene.physics.step_limiter);
+    ts.add("woken_updates", c.woken);
+    ts.add("blocks", c.blocks);
+    std::vector<long> per_bin;
+    int deepest = 0;
+    for (int b = 0; b <= kMaxBin; ++b)
+      if (c.per_bin[b]) deepest = b;
+    for (int b = 0; b <= deepest; ++b) per_bin.push_back(c.per_bin[b]);
+    ts.add("particle_steps_per_bin", per_bin);
+  }
+  j.add_object("time_steps", ts);
   if (healthy) {
     const auto [dens_stats, force_stats] = s.candidate_stats();
     JsonObject cand;
@@ -156,9 +179,14 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
           throw StateFailure(
               "step " + std::to_string(sm.steps()) + ", t = " + format_g(sm.time()) + ": " + fault.describe(),
               fault);
-        if (scene.last_good_every > 0 && sm.steps() % scene.last_good_every == 0) last_good.save(sm);
+        // only a synchronised state can be restarted (individual steps: every block's end)
+        if (scene.last_good_every > 0 && sm.synchronised() &&
+            (sm.individual_steps() || sm.steps() % scene.last_good_every == 0))
+          last_good.save(sm);
         max_unconverged = std::max(max_unconverged, sm.last_density_report().unconverged);
-        if (sm.steps() % scene.diagnostics_every == 0) {
+        // individual steps: a row at every synchronised time (between them some
+        // particles are only predicted), global steps: every diagnostics_every steps
+        if (sm.individual_steps() ? sm.synchronised() : sm.steps() % scene.diagnostics_every == 0) {
           auto scope = s.times().time(Phase::Output);
           diag.write(sm.steps(), sm.diagnostics());
         }
@@ -282,9 +310,13 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
     for (const auto& t : active_terms(scene.physics)) terms += (terms.empty() ? "" : ", ") + t;
     std::printf(
         "%s: ok: %s, kind %s, %dD, %zu particles, %zu bytes/particle (+%zu for the last good state), t_end "
-        "%g, %zu snapshots -> %s\n  terms: %s\n",
+        "%g, %zu snapshots -> %s\n  time steps: %s\n  terms: %s\n",
         doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, ic.size(), bytes,
         scene.last_good_every > 0 ? bytes : 0, scene.t_end, scene.output_times.size() + 1, out.c_str(),
+        scene.physics.individual_steps_active()
+            ? (scene.physics.step_limiter ? "individual (power-of-two bins, limiter on)"
+                                          : "individual (power-of-two bins, limiter OFF)")
+            : "global",
         terms.c_str());
     return 0;
   }

@@ -41,6 +41,7 @@ inline std::vector<std::string> active_terms(const PhysicsOptions& o) {
   if (o.conduction_active()) t.push_back("conductivity:price2008");
   if (o.gradient == Gradient::IAD) t.push_back("gradient:iad");
   t.push_back(o.fixed_dt > 0 ? "dt:fixed" : "dt:cfl");
+  if (o.individual_steps_active()) t.push_back(o.step_limiter ? "dt:individual+limiter" : "dt:individual");
   return t;
 }
 
@@ -81,7 +82,7 @@ inline int run_scene(const RunRequest& req) {
   for (const auto& s : sets) doc.set(s);
   const std::string stem =
       req.scene_path.empty() ? "default" : std::filesystem::path(req.scene_path).stem().string();
-  Scene scene = read_scene(doc, stem);
+  Scene scene = read_scene(doc, stem, kind_runs_individual_steps);
   const SceneKind& kind = find_scene_kind(doc, scene.kind);
   switch (scene.dim) {
     case 1:

@@ -1,5 +1,5 @@
 #pragma once
-// A minimal JSON object writer for summary.json (flat values and string lists).
+// A minimal JSON object writer for summary.json (flat values, string and integer lists).
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -32,6 +32,11 @@ class JsonObject {
   void add(const std::string& key, const std::vector<std::string>& list) {
     std::string s = "[";
     for (std::size_t k = 0; k < list.size(); ++k) s += (k ? ", " : "") + quote(list[k]);
+    items_.push_back(quote(key) + ": " + s + "]");
+  }
+  void add(const std::string& key, const std::vector<long>& list) {
+    std::string s = "[";
+    for (std::size_t k = 0; k < list.size(); ++k) s += (k ? ", " : "") + std::to_string(list[k]);
     items_.push_back(quote(key) + ": " + s + "]");
   }
   void add_object(const std::string& key, const JsonObject& o) {

@@ -147,7 +147,8 @@ class DensitySolver {
  public:
   template <class K, bool Div, bool Curl, LoopShape Shape = DefaultShapes<Space>::density>
   DensityReport solve(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells, bool adaptive,
-                      double eta, double tol, int max_iter, double h_cap) {
+                      double eta, double tol, int max_iter, double h_cap,
+                      const ActiveSet<Space>* only = nullptr) {
     const int n = static_cast<int>(ps.size());
     if (state_.extent(0) < ps.size()) {
       state_ = IndexView<Space>("ksph::density::state", n);
@@ -159,11 +160,20 @@ class DensitySolver {
     }
     auto state = state_;
     auto hlo = hlo_, hhi = hhi_;
+    // `only`: the particles to solve (the rest keep their h and density)
+    const bool subset = only != nullptr;
     Kokkos::parallel_for(
         "ksph::density::init", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-          state(i) = 1;
+          state(i) = subset ? 0 : 1;
           if (adaptive) hlo(i) = 0.0, hhi(i) = 0.0;
         });
+    ActiveSet<Space> active = ActiveSet<Space>::all(n);
+    if (only) {
+      active = *only;
+      Kokkos::parallel_for(
+          "ksph::density::init_active", Kokkos::RangePolicy<Space>(0, active.count),
+          KOKKOS_LAMBDA(int k) { state(active(k)) = 1; });
+    }
     double eta_d = 1.0;
     for (int d = 0; d < Dim; ++d) eta_d *= eta;
     const DensityEval<Dim, Space, K, Div, Curl> ev{FluidViews<Dim, Space>::from(ps),
@@ -175,7 +185,6 @@ class DensitySolver {
                                                    static_cast<Real>(tol),
                                                    adaptive};
     DensityReport rep;
-    ActiveSet<Space> active = ActiveSet<Space>::all(n);
     for (int it = 0; it < (adaptive ? max_iter : 1); ++it) {
       for_each_neighbor<Shape>("ksph::density", cells, ps.position(), ev, active);
       ++rep.iterations;

@@ -43,12 +43,25 @@ struct PhysicsOptions {
   double cfl = 0.3;            // dt <= cfl h / v_sig
   double accel_factor = 0.25;  // dt <= f sqrt(h / |a|)
   double fixed_dt = 0.0;       // > 0: the seed's fixed step
+  // Individual (power-of-two block) steps instead of one global step; the
+  // limiter wakes a particle whose neighbour's step is > 4x shorter.
+  bool individual_steps = false;
+  bool step_limiter = true;
+
+  // Individual steps need a step of their own per particle (not the seed's fixed
+  // dt) and adaptive h (an inactive particle's h and rho are predicted together).
+  bool individual_steps_active() const {
+    return individual_steps && fixed_dt == 0.0 && smoothing == SmoothingMode::Adaptive;
+  }
 
   bool has_alpha_field() const {
     return viscosity != Viscosity::None && viscosity_switch == ViscositySwitch::MorrisMonaghan;
   }
   bool balsara_active() const { return viscosity != Viscosity::None && balsara; }
-  bool needs_velocity_divergence() const { return has_alpha_field() || balsara_active(); }
+  // div v also predicts an inactive particle's h and rho under individual steps.
+  bool needs_velocity_divergence() const {
+    return has_alpha_field() || balsara_active() || individual_steps_active();
+  }
   bool conduction_active() const { return conductivity && formulation == Formulation::Energy; }
 
   // Throws std::invalid_argument with the offending option.
@@ -84,6 +97,7 @@ struct PhysicsOptions {
     if (needs_velocity_divergence()) f.add(Scalar::DivV);
     if (balsara_active()) f.add(Scalar::CurlV);
     if (has_alpha_field()) f.add(Scalar::ViscosityAlpha).add(Scalar::AlphaRate);
+    if (individual_steps_active()) f.add(Scalar::TimeBin).add(Scalar::TimeStep);
     return f;
   }
 };

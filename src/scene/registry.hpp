@@ -27,6 +27,10 @@ struct SceneKind {
   Analysis<1> ana1;
   Analysis<2> ana2;
   Analysis<3> ana3;
+  // Individual time steps by default: the flow spans sound speeds far apart
+  // (a hot blast in cold gas, a hot plateau in cold infall), so most particles
+  // may take steps many times the shortest one.
+  bool individual_steps = false;
 
   template <int Dim>
   Generator<Dim> generator() const {
@@ -60,9 +64,9 @@ inline const std::vector<SceneKind>& scene_kinds() {
       {"gresho_vortex", "2D steady Gresho-Chan vortex, L1 of v_phi vs the initial state",
        KSPH_GEN(generate_gresho), KSPH_GEN(analyze_gresho)},
       {"sedov_blast", "2D/3D point explosion, shock radius vs Sedov-Taylor", KSPH_GEN(generate_sedov),
-       KSPH_GEN(analyze_sedov)},
+       KSPH_GEN(analyze_sedov), true},
       {"noh", "2D/3D Noh implosion, density vs the exact solution", KSPH_GEN(generate_noh),
-       KSPH_GEN(analyze_noh)},
+       KSPH_GEN(analyze_noh), true},
       {"equilibrium_gas", "periodic box with Maxwell-distributed velocities (the seed's fig. 3)",
        KSPH_GEN(generate_equilibrium_gas), KSPH_NO_ANALYSIS},
       {"square_test", "2D dense square in pressure equilibrium (must stay square)",
@@ -73,6 +77,14 @@ inline const std::vector<SceneKind>& scene_kinds() {
 
 #undef KSPH_GEN
 #undef KSPH_NO_ANALYSIS
+
+// Whether kind `name` runs individual steps by default (false for unknown kinds:
+// find_scene_kind names those).
+inline bool kind_runs_individual_steps(const std::string& name) {
+  for (const auto& k : scene_kinds())
+    if (name == k.name) return k.individual_steps;
+  return false;
+}
 
 inline const SceneKind& find_scene_kind(SceneDoc& doc, const std::string& kind) {
   for (const auto& k : scene_kinds())

@@ -44,8 +44,9 @@ inline const char* viscosity_name(Viscosity v) {
   return v == Viscosity::None ? "none" : (v == Viscosity::Classic ? "classic" : "signal_velocity");
 }
 
-// Every default comes from default_method (physics/presets.hpp).
-inline PhysicsOptions read_physics(SceneDoc& doc, int dim) {
+// Every default comes from default_method (physics/presets.hpp), but the choice
+// of individual steps, which the scene's kind makes (where they pay).
+inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_default = false) {
   const PhysicsOptions def = default_method(5.0 / 3.0, dim);
   PhysicsOptions o = def;
   const std::string form = doc.get_choice("physics.formulation", formulation_name(def.formulation),
@@ -76,6 +77,9 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim) {
   o.cfl = doc.get_double_in("physics.cfl", def.cfl, 0.0, 1.0 + 1e-12);
   o.accel_factor = doc.get_double_in("physics.accel_factor", def.accel_factor, 0.0, 1e300);
   o.fixed_dt = doc.get_double_in("physics.dt", def.fixed_dt, 0.0, 1e300, true);
+  o.individual_steps = doc.get_choice("physics.time_steps", individual_by_default ? "individual" : "global",
+                                      {"individual", "global"}) == "individual";
+  if (o.individual_steps) o.step_limiter = doc.get_bool("physics.time_step_limiter", def.step_limiter);
   o.gradient = doc.get_choice("physics.gradient", def.gradient == Gradient::IAD ? "iad" : "kernel",
                               {"kernel", "iad"}) == "iad"
                    ? Gradient::IAD
@@ -117,7 +121,9 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim) {
 }
 
 // The common keys; the generator reads [initial] and [box].
-inline Scene read_scene(SceneDoc& doc, const std::string& default_name) {
+// individual_by_default(kind): whether the kind runs individual steps unless told.
+inline Scene read_scene(SceneDoc& doc, const std::string& default_name,
+                        bool (*individual_by_default)(const std::string& kind) = nullptr) {
   Scene s;
   s.kind = doc.get_string("scene.kind", "");
   if (s.kind.empty()) throw SceneError(doc.file() + ": key 'scene.kind' is required (see `ksph scenes`)");
@@ -125,7 +131,7 @@ inline Scene read_scene(SceneDoc& doc, const std::string& default_name) {
   s.description = doc.get_string("scene.description", "");
   s.dim = static_cast<int>(doc.get_int("scene.dimension", 1, 1));
   if (s.dim > 3) doc.fail_value("scene.dimension", "1, 2 or 3", s.dim);
-  s.physics = read_physics(doc, s.dim);
+  s.physics = read_physics(doc, s.dim, individual_by_default && individual_by_default(s.kind));
   if (!doc.has("time.end")) doc.require_double("time.end");
   s.t_end = doc.get_double_in("time.end", 0.0, 0.0, 1e300);
   if (doc.has("time.output_times")) {

@@ -1,0 +1,190 @@
+#pragma once
+// The force recipe: what one force evaluation runs, in order, over the active
+// particles: bin + reorder into cell order, density and h, IAD matrices, the
+// EOS, per-particle force factors, the reach map, the force pass. It owns the
+// scratch of those passes (cell list, density solver, a_new, rates, IAD,
+// factors). The active set is the seam: every particle under global steps, the
+// particles ending a step under individual ones (and, with MPI, the owned ones).
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "neighbors/candidate_stats.hpp"
+#include "physics/force_scheme.hpp"
+#include "sim/phase_times.hpp"
+
+namespace ksph {
+
+template <int Dim, class K, class Space, class Shapes>
+class ForceRecipe {
+ public:
+  using Particles = ParticleSet<Dim, Space>;
+
+  // Cell list for the current positions; particles move into cell order.
+  void bin(Particles& ps, const Box<Dim>& box, PhaseTimes& times) {
+    auto scope = times.time(Phase::Bin);
+    const std::size_t n = ps.size();
+    // Cells follow the typical support; particles with other h search their own radius.
+    cells_.build(make_cell_grid(box, std::min(K::radius * typical_h(ps), max_search_radius(box)), n),
+                 ps.position(), n);
+    // Every loop sweeps slot ranges, so the particles move into cell order
+    // whenever one of them left it (a copy of each attribute, a few per cent of a step).
+    if (cells_.displaced() > 0) ps.reorder(cells_.permutation());
+    cells_.mark_reordered();
+  }
+
+  // The reach map for the current h (a pass whose pairs count within either support).
+  void build_reach(const Particles& ps) {
+    reach_.build(cells_, SupportRadius{ps.scalar(Scalar::SmoothingLength)});
+  }
+
+  // Density and h, EOS, IAD, force factors and forces of the active particles
+  // (after bin()). Inactive particles are read as they are (predicted).
+  void evaluate(Particles& ps, const Box<Dim>& box, const PhysicsOptions& opt, PhaseTimes& times,
+                const ActiveSet<Space>& active) {
+    const std::size_t n = ps.size();
+    allocate(ps);
+    const bool all = active.count == static_cast<int>(n) && active.list.extent(0) == 0;
+    {
+      auto scope = times.time(Phase::Density);
+      with_density_scheme(opt, [&](auto d) {
+        using D = decltype(d);
+        density_report_ = density_.template solve<K, D::div, D::curl, Shapes::density>(
+            ps, cells_, opt.smoothing == SmoothingMode::Adaptive, opt.eta, opt.h_tolerance,
+            opt.h_max_iterations, max_search_radius(box) / K::radius, all ? nullptr : &active);
+      });
+      density_iterations_ += density_report_.iterations;
+      density_visits_ += density_report_.particle_visits;
+      ++evaluations_;
+    }
+    if (opt.gradient == Gradient::IAD) {
+      // every particle: C_j of an inactive neighbour moves with its neighbours
+      auto scope = times.time(Phase::Iad);
+      compute_iad<Dim, Space, K, Shapes::density>(ps, cells_, iad_);  // singular tau_i: kernel gradient
+    }
+    auto scope = times.time(Phase::Force);
+    update_thermodynamics(ps, opt);
+    prepare_forces(ps, opt, factors_);
+    build_reach(ps);
+    with_force_scheme(opt, [&](auto scheme) { force_pass<decltype(scheme)>(ps, opt, active); });
+  }
+
+  template <class Scheme>
+  void force_pass(const Particles& ps, const PhysicsOptions& opt, const ActiveSet<Space>& active) {
+    using Eval = ForceEval<Dim, Space, K, typename Scheme::visc, Scheme::cond, Scheme::iad>;
+    const Eval ev{FluidViews<Dim, Space>::from(ps),
+                  factors_,
+                  iad_,
+                  reach_.lookup(),
+                  force_settings(opt),
+                  a_new_,
+                  rate_new_};
+    if constexpr (Shapes::force == LoopShape::HalfShell) {
+      // The half shell runs every pair once, so every particle; a subset gathers,
+      // at about twice the cost per particle: beyond half the particles active
+      // the half shell over all is cheaper (the inactive results go unused).
+      // (A half shell over a subset's pairs measured slower still: every
+      // inactive particle walks its windows to find the active ones.)
+      const int n = static_cast<int>(ps.size());
+      if (2 * active.count > n)
+        for_each_neighbor<LoopShape::HalfShell>("ksph::forces", cells_, ps.position(), ev,
+                                                ActiveSet<Space>::all(n), &pair_scratch_);
+      else
+        for_each_neighbor<LoopShape::Windows>("ksph::forces", cells_, ps.position(), ev, active);
+    } else {
+      for_each_neighbor<Shapes::force>("ksph::forces", cells_, ps.position(), ev, active, &pair_scratch_);
+    }
+  }
+
+  void allocate(const Particles& ps) {
+    if (a_new_.extent(0) >= padded(ps.size())) return;
+    a_new_ = VectorView<Dim, Space>("ksph::a_new", padded(ps.size()));
+    if (ps.has(Scalar::ThermalRate)) rate_new_ = ScalarView<Space>("ksph::rate_new", padded(ps.size()));
+  }
+
+  const CellList<Dim, Space>& cells() const { return cells_; }
+  typename ReachMap<Dim, Space>::Lookup reach() const { return reach_.lookup(); }
+  const VectorView<Dim, Space>& a_new() const { return a_new_; }
+  const ScalarView<Space>& rate_new() const { return rate_new_; }
+  const DensityReport& density_report() const { return density_report_; }
+  int force_slabs() const { return pair_scratch_.slabs; }
+  long evaluations() const { return evaluations_; }
+  long density_iterations() const { return density_iterations_; }
+  long density_visits() const { return density_visits_; }
+
+  // Bytes per particle beyond the attributes: cell list, force factors, IAD.
+  std::size_t scratch_bytes_per_particle(const Particles& ps, const PhysicsOptions& opt) const {
+    const std::size_t n = std::max<std::size_t>(1, ps.size());
+    std::size_t b = factors_.bytes_per_particle() + sizeof(Real) * (Dim + (rate_new_.extent(0) ? 1 : 0));
+    b += 2 * sizeof(int);                                                 // density state and active list
+    if (opt.smoothing == SmoothingMode::Adaptive) b += 2 * sizeof(Real);  // Newton bracket
+    b += 2 * sizeof(int) + sizeof(double);  // cell index, permutation, reorder buffer
+    b += (3 * sizeof(int) * static_cast<std::size_t>(cells_.cell_count()) + n - 1) / n;  // cell counts
+    if (opt.gradient == Gradient::IAD) b += sizeof(Real) * (Dim * Dim + 1);
+    b += sizeof(Real) * pair_scratch_.sums.extent(1);  // half-shell sums without a place of their own
+    return b;
+  }
+
+  // Kernel support of each particle (the reach of its force pairs).
+  struct SupportRadius {
+    ScalarView<Space> h;
+    KOKKOS_INLINE_FUNCTION double operator()(int i) const { return K::radius * static_cast<double>(h(i)); }
+  };
+
+  // Candidates per neighbour of the last density and force passes (a diagnostic pass).
+  struct DensityReachOf {
+    ScalarView<Space> h;
+    KOKKOS_INLINE_FUNCTION double operator()(int i) const { return K::radius * static_cast<double>(h(i)); }
+    KOKKOS_INLINE_FUNCTION bool operator()(int i, int, double r2) const {
+      const double R = K::radius * static_cast<double>(h(i));
+      return r2 < R * R;
+    }
+  };
+  struct ForceReachOf {
+    ScalarView<Space> h;
+    CoordView<Dim, Space> x;
+    typename ReachMap<Dim, Space>::Lookup reach;
+    KOKKOS_INLINE_FUNCTION double operator()(int i) const {
+      double xi[Dim];
+      for (int d = 0; d < Dim; ++d) xi[d] = x(i, d);
+      return math::max(K::radius * static_cast<double>(h(i)), reach(xi));
+    }
+    KOKKOS_INLINE_FUNCTION bool operator()(int i, int j, double r2) const {
+      const double R = K::radius * static_cast<double>(math::max(h(i), h(j)));
+      return r2 < R * R;
+    }
+  };
+  std::pair<CandidateStats, CandidateStats> candidate_stats(const Particles& ps) const {
+    const auto h = ps.scalar(Scalar::SmoothingLength);
+    const DensityReachOf dens{h};
+    const ForceReachOf force{h, ps.position(), reach_.lookup()};
+    const int stride = ps.size() > 100000 ? 16 : 1;  // a sample is enough for a ratio
+    return {ksph::candidate_stats(cells_, ps.position(), dens, dens, stride),
+            ksph::candidate_stats(cells_, ps.position(), force, force, stride)};
+  }
+
+  // Geometric mean of h: the cell width that suits most particles.
+  static double typical_h(const Particles& ps) {
+    double sum_log = 0.0;
+    const auto h = ps.scalar(Scalar::SmoothingLength);
+    Kokkos::parallel_reduce(
+        "ksph::typical_h", Kokkos::RangePolicy<Space>(0, ps.size()),
+        KOKKOS_LAMBDA(int i, double& s) { s += math::log(static_cast<double>(h(i))); }, sum_log);
+    const double g = std::exp(sum_log / std::max<std::size_t>(1, ps.size()));
+    return std::isfinite(g) && g > 0.0 ? g : 1.0;
+  }
+
+ private:
+  CellList<Dim, Space> cells_;
+  DensitySolver<Dim, Space> density_;
+  DensityReport density_report_;
+  VectorView<Dim, Space> a_new_;
+  ScalarView<Space> rate_new_;
+  IadMatrices<Dim, Space> iad_;
+  ForceFactors<Dim, Space> factors_;
+  ReachMap<Dim, Space> reach_;
+  PairScratch<Space> pair_scratch_;
+  long density_iterations_ = 0, density_visits_ = 0, evaluations_ = 0;
+};
+
+}  // namespace ksph

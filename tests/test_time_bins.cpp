@@ -1,0 +1,143 @@
+// The power-of-two timeline of individual steps (sim/block_timeline.hpp): the
+// bin arithmetic, the block length, and the active set (due particles plus
+// the neighbours the limiter wakes) against an O(N^2) brute force.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "sim/block_timeline.hpp"
+#include "test_support.hpp"
+
+namespace ksph::test {
+namespace {
+
+TEST(TimeBins, AlignedBinIsTheLongestStepStartingThere) {
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 10000; ++k) {
+    const Tick t = 1 + static_cast<Tick>(rng() % static_cast<std::uint64_t>(kBlockTicks));
+    const int b = aligned_bin(t);
+    ASSERT_EQ(t % bin_ticks(b), 0) << t;
+    if (b > 0) ASSERT_NE(t % bin_ticks(b - 1), 0) << t;
+  }
+  EXPECT_EQ(aligned_bin(kBlockTicks), 0);
+  EXPECT_EQ(aligned_bin(1), kMaxBin);
+}
+
+TEST(TimeBins, BinForStepIsTheLongestStepNotAboveDt) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(-12.0, 1.0);
+  for (int k = 0; k < 10000; ++k) {
+    const double block = 0.37, dt = block * std::pow(10.0, U(rng));
+    const int b = bin_for_step(block, dt);
+    ASSERT_LE(std::ldexp(block, -b), dt);
+    if (b > 0) ASSERT_GT(std::ldexp(block, -(b - 1)), dt);
+  }
+  EXPECT_EQ(bin_for_step(1.0, 0.25), 2);  // exactly on a power of two: that bin
+  EXPECT_EQ(bin_for_step(1.0, 5.0), 0);
+  EXPECT_EQ(bin_for_step(1.0, 1e-300), kMaxBin + 1);  // too short for any bin
+}
+
+TEST(TimeBins, StepStartIsTheLastAlignedTickBefore) {
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 10000; ++k) {
+    const Tick now = 1 + static_cast<Tick>(rng() % static_cast<std::uint64_t>(kBlockTicks));
+    const int b = static_cast<int>(rng() % (kMaxBin + 1));
+    const Tick s = step_start(now, b);
+    ASSERT_EQ(s % bin_ticks(b), 0);
+    ASSERT_LT(s, now);
+    ASSERT_LE(now - s, bin_ticks(b));
+  }
+}
+
+TEST(TimeBins, BlockLengthIsThePowerOfTwoMultipleOfTheShortestStep) {
+  // the shortest particle lands on its own step exactly
+  const double b = block_length(1e-3, 1.0, 10.0);
+  EXPECT_EQ(b, std::ldexp(1e-3, 9));               // 0.512 <= 1.0 < 1.024
+  EXPECT_EQ(block_length(1e-3, 1.0, 0.7), 0.7);    // less than two blocks left: all of it
+  EXPECT_EQ(block_length(2.0, 3.0, 0.5), 0.5);     // the shortest step is beyond the target
+  EXPECT_EQ(block_length(1e-3, 1e-3, 1.0), 1e-3);  // every particle alike: the global step
+  EXPECT_EQ(block_length(1e-30, 1.0, 1.0), std::ldexp(1e-30, kMaxBin));  // at most 2^40 shortest steps
+}
+
+template <class C>
+class ActiveSetOfBins : public ::testing::Test {};
+TYPED_TEST_SUITE(ActiveSetOfBins, AllConfigs, ConfigName);
+
+// Random particles in a periodic box, random h and bins; at a tick where some
+// bins end a step, the active set must be exactly the due particles and every
+// particle within the support of a due particle whose bin exceeds its own by
+// more than two; with the limiter off, the due ones only.
+TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
+  constexpr int D = TypeParam::dim;
+  using S = typename TypeParam::space;
+  const int n = D == 1 ? 300 : 600;
+  Box<D> box;
+  for (int d = 0; d < D; ++d) box.lo[d] = 0.0, box.extent[d] = 1.0, box.periodic[d] = true;
+  std::array<double, D> lo{}, hi{};
+  hi.fill(1.0);
+  const auto pts = random_points<D>(n, lo, hi, 11);
+  std::mt19937_64 rng(13);
+  std::vector<double> h(n);
+  std::vector<int> bin(n);
+  const double base = D == 1 ? 0.01 : (D == 2 ? 0.03 : 0.07);
+  for (int i = 0; i < n; ++i) {
+    h[i] = base * (0.5 + std::uniform_real_distribution<double>(0.0, 1.0)(rng));
+    bin[i] = static_cast<int>(rng() % 9);
+  }
+  const Tick next = 3 * bin_ticks(6);  // bins 6, 7, 8 end a step here
+  const double R = 2.0;                // the kernel's support in units of h
+  auto ps = make_particles<D, S>(pts, FieldSet().add(Scalar::SmoothingLength).add(Scalar::TimeBin));
+  {
+    auto hh = Kokkos::create_mirror_view(ps.scalar(Scalar::SmoothingLength));
+    auto hb = Kokkos::create_mirror_view(ps.scalar(Scalar::TimeBin));
+    for (int i = 0; i < n; ++i) hh(i) = static_cast<Real>(h[i]), hb(i) = static_cast<Real>(bin[i]);
+    Kokkos::deep_copy(ps.scalar(Scalar::SmoothingLength), hh);
+    Kokkos::deep_copy(ps.scalar(Scalar::TimeBin), hb);
+  }
+  CellList<D, S> cells;
+  cells.build(make_cell_grid(box, R * base, ps.size()), ps.position(), ps.size());
+  ps.reorder(cells.permutation());
+  cells.mark_reordered();
+
+  // brute force, by id (make_particles: id 1000 + 7 i)
+  std::set<ParticleId> due, woken;
+  for (int i = 0; i < n; ++i)
+    if (next % bin_ticks(bin[i]) == 0) due.insert(1000 + 7 * i);
+  for (int j = 0; j < n; ++j) {
+    if (next % bin_ticks(bin[j]) == 0) continue;
+    int wake = -1;
+    for (int i = 0; i < n; ++i) {
+      if (next % bin_ticks(bin[i]) != 0) continue;
+      double r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        double dx = pts[i][d] - pts[j][d];
+        dx -= std::round(dx);
+        r2 += dx * dx;
+      }
+      if (r2 < R * R * h[i] * h[i]) wake = std::max(wake, bin[i] - 2);
+    }
+    if (wake > bin[j]) woken.insert(1000 + 7 * j);
+  }
+  ASSERT_GT(due.size(), 0u);
+  ASSERT_GT(woken.size(), 0u) << "the case wakes someone";
+
+  for (bool limiter : {true, false}) {
+    BlockTimeline<D, S> tl;
+    const ActiveSet<S> a = tl.select_active(ps, cells, R, next, limiter);
+    IndexView<S> list("list", std::max(1, a.count));
+    Kokkos::parallel_for(
+        Kokkos::RangePolicy<S>(0, a.count), KOKKOS_LAMBDA(int k) { list(k) = a(k); });
+    auto hl = to_host(list);
+    auto ids = to_host(ps.ids());
+    std::set<ParticleId> got;
+    for (int k = 0; k < a.count; ++k) got.insert(ids(hl(k)));
+    std::set<ParticleId> want = due;
+    if (limiter) want.insert(woken.begin(), woken.end());
+    EXPECT_EQ(got, want) << (limiter ? "with" : "without") << " the limiter";
+    EXPECT_EQ(tl.counts().woken, limiter ? static_cast<long>(woken.size()) : 0L);
+  }
+}
+
+}  // namespace
+}  // namespace ksph::test
