@@ -40,8 +40,11 @@ def within(bad, what, eg, ei, tol=0.05):
         bad.append(f"{what} {ei:.4g} not within {tol:.0%} of global {eg:.4g}")
 
 
-def speedup(i):
-    return i.summary.get("time_steps", {}).get("update_speedup", float("nan"))
+def speedup(g, i):
+    """Particle updates of the global run over those of the individual run."""
+    ug = g.summary.get("time_steps", {}).get("particle_updates", float("nan"))
+    ui = i.summary.get("time_steps", {}).get("particle_updates", float("nan"))
+    return ug / ui if ui else float("nan")
 
 
 def compare(tmp, name, scene, sets, key, energy_bound, label):
@@ -50,8 +53,8 @@ def compare(tmp, name, scene, sets, key, energy_bound, label):
     eg, ei = g.errors.get(key, float("nan")), i.errors.get(key, float("nan"))
     within(bad, key, eg, ei)
     return (not bad, f"{label}: {key} global {eg:.4g}, individual {ei:.4g} ({(ei - eg) / eg:+.1%}); "
-            f"dE {g.drift:.1e} / {i.drift:.1e}; {speedup(i):.2f}x fewer updates",
-            f"within 5 %, dE <= {energy_bound:.0e}", "; ".join(bad))
+            f"dE {g.drift:.1e} / {i.drift:.1e}; {speedup(g, i):.2f}x fewer updates",
+            f"within 5 %, dE <= {energy_bound:.1e}", "; ".join(bad))
 
 
 @case
@@ -105,7 +108,7 @@ def kelvin_helmholtz_2d(tmp):
     mg, mi = dict(kh_growth.growth(g.out)), dict(kh_growth.growth(i.out))
     within(bad, f"M({t})", mg.get(t, float("nan")), mi.get(t, float("nan")))
     return (not bad, f"KH {n}^2: M(1.0) global {mg.get(1.0, 0):.4f}, individual {mi.get(1.0, 0):.4f}; "
-            f"M(1.5) {mg.get(1.5, 0):.4f}, {mi.get(1.5, 0):.4f}; {speedup(i):.2f}x fewer updates",
+            f"M(1.5) {mg.get(1.5, 0):.4f}, {mi.get(1.5, 0):.4f}; {speedup(g, i):.2f}x fewer updates",
             f"M({t}) within 5 %", "; ".join(bad))
 
 
