@@ -66,20 +66,17 @@ if(TARGET ksph_float)
   set_tests_properties(precision.float_against_double PROPERTIES LABELS "fast" TIMEOUT 900 ENVIRONMENT "OMP_PROC_BIND=false")
 endif()
 
-# Stiff and extreme cases (tests/verify_stiff.py): the quick subset every CI run, the whole table in "verify".
-add_test(NAME stiff.quick COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_stiff.py $<TARGET_FILE:ksph>
-                                  ${CMAKE_SOURCE_DIR}/inputs --quick)
-set_tests_properties(stiff.quick PROPERTIES LABELS "fast" TIMEOUT 1200 ENVIRONMENT "OMP_PROC_BIND=false")
-add_test(NAME verify.stiff COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_stiff.py $<TARGET_FILE:ksph>
-                                   ${CMAKE_SOURCE_DIR}/inputs)
-set_tests_properties(verify.stiff PROPERTIES LABELS "verify" TIMEOUT 3600 ENVIRONMENT "OMP_PROC_BIND=false")
-# Individual against global time steps (and the limiter's case).
-add_test(NAME time_steps.quick COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_time_steps.py $<TARGET_FILE:ksph>
-                                       ${CMAKE_SOURCE_DIR}/inputs --quick)
-set_tests_properties(time_steps.quick PROPERTIES LABELS "fast" TIMEOUT 1200 ENVIRONMENT "OMP_PROC_BIND=false")
-add_test(NAME verify.time_steps COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_time_steps.py $<TARGET_FILE:ksph>
-                                        ${CMAKE_SOURCE_DIR}/inputs)
-set_tests_properties(verify.time_steps PROPERTIES LABELS "verify" TIMEOUT 3600 ENVIRONMENT "OMP_PROC_BIND=false")
+# Pass/fail tables: the quick subset every CI run ("fast"), the whole table in "verify".
+function(ksph_table script quick_name verify_name)
+  add_test(NAME ${quick_name} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:ksph>
+                                      ${CMAKE_SOURCE_DIR}/inputs --quick)
+  set_tests_properties(${quick_name} PROPERTIES LABELS "fast" TIMEOUT 1200 ENVIRONMENT "OMP_PROC_BIND=false")
+  add_test(NAME ${verify_name} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:ksph>
+                                       ${CMAKE_SOURCE_DIR}/inputs)
+  set_tests_properties(${verify_name} PROPERTIES LABELS "verify" TIMEOUT 3600 ENVIRONMENT "OMP_PROC_BIND=false")
+endfunction()
+ksph_table(verify_stiff.py stiff.quick verify.stiff)            # stiff and extreme cases
+ksph_table(verify_time_steps.py time_steps.quick verify.time_steps)  # individual against global steps
 
 # Verification suite (label "verify"; `bash scripts/test.sh verify`).
 if(TARGET shock_tube_ladder)

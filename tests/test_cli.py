@@ -133,6 +133,19 @@ def expect_bitwise_equal(a, b, what):
                f"{what}: {k} bitwise equal")
 
 
+def restart_from_copy(tmp, full, k, last, what):
+    """Copies snapshots 0..k of run `full` into a new folder, restarts from k
+    there, and requires the restarted run's snapshot `last` to equal full's bitwise."""
+    mid = os.path.join(tmp, f"from_{k}")
+    os.makedirs(mid)
+    for j in range(k + 1):
+        shutil.copy(os.path.join(full, f"snapshot_{j:04d}.h5"), mid)
+    r = ksph("run", "--restart", os.path.join(mid, f"snapshot_{k:04d}.h5"), cwd=tmp)
+    expect(r.returncode == 0, f"{what}: {r.stderr}")
+    expect_bitwise_equal(os.path.join(full, f"snapshot_{last:04d}.h5"), os.path.join(mid, f"snapshot_{last:04d}.h5"),
+                         what)
+
+
 def test_restart_is_bitwise(tmp):
     args = ["--set", "time.snapshots=12"]
     scene = os.path.join(INPUTS, "sod_2d.toml")
@@ -140,14 +153,7 @@ def test_restart_is_bitwise(tmp):
     r = ksph("run", scene, "--out", full, *args, cwd=tmp)
     expect(r.returncode == 0, f"full run: {r.stderr}")
     final = os.path.join(full, "snapshot_0012.h5")
-    # restart from a snapshot in the middle, into another folder
-    mid = os.path.join(tmp, "mid")
-    os.makedirs(mid)
-    for k in range(6):
-        shutil.copy(os.path.join(full, f"snapshot_{k:04d}.h5"), mid)
-    r = ksph("run", "--restart", os.path.join(mid, "snapshot_0005.h5"), cwd=tmp)
-    expect(r.returncode == 0, f"restart run: {r.stderr}")
-    expect_bitwise_equal(final, os.path.join(mid, "snapshot_0012.h5"), "restart from snapshot 5")
+    restart_from_copy(tmp, full, 5, 12, "restart from snapshot 5")
     # kill -9 mid-run, then restart from the newest snapshot on disk
     killed = os.path.join(tmp, "killed")
     p = subprocess.Popen([KSPH, "run", scene, "--out", killed, *args, "--kokkos-threads=2"], cwd=tmp,
@@ -186,13 +192,7 @@ def test_individual_steps_are_bitwise(tmp):
     expect(sum(ts["particle_steps_per_bin"]) == ts["particle_updates"], "every update is one completed step")
     with h5py.File(final, "r") as h:
         expect("TimeBin" in h["PartType0"] and "TimeStep" in h["PartType0"], "the bins are part of the snapshot")
-    mid = os.path.join(tmp, "mid")
-    os.makedirs(mid)
-    for k in range(3):
-        shutil.copy(os.path.join(full, f"snapshot_{k:04d}.h5"), mid)
-    r = ksph("run", "--restart", os.path.join(mid, "snapshot_0002.h5"), cwd=tmp)
-    expect(r.returncode == 0, f"restart run: {r.stderr}")
-    expect_bitwise_equal(final, os.path.join(mid, "snapshot_0004.h5"), "individual steps, restart from snapshot 2")
+    restart_from_copy(tmp, full, 2, 4, "individual steps, restart from snapshot 2")
     one = os.path.join(tmp, "one")
     r = subprocess.run([KSPH, "run", scene, "--out", one, *args, "--kokkos-threads=1"], cwd=tmp,
                        capture_output=True, text=True, timeout=600)

@@ -363,7 +363,7 @@ def kelvin_helmholtz_grows(tmp):
 @case(quick=True)
 def sedov_3d_profile(tmp):
     r = Run(tmp, "sedov32", "sedov_blast_3d.toml", ["initial.n=32", "time.snapshots=1"])
-    bad = r.soundness(1.5e-3)  # measured 1.08e-3 (the blast's first steps, see sedov_3d_contrast_1e9)
+    bad = r.soundness(1.5e-3)  # measured 9.2e-4 (individual steps; 1.08e-3 with global ones)
     e = r.errors.get("L1_rho_binned", float("nan"))
     rs, ex, h, off = shock_radius_within_h(r)
     bad += off
@@ -418,14 +418,15 @@ def cfl_sweep(tmp):
                         f"Sedov below {limit['sedov'] or '>0.9'}", "accurate at the defaults (1D 0.6, 3D 0.3)")
 
 
-def main():
-    picked = [(n, q, f) for n, q, f in CASES if (not ONLY or n in ONLY) and (not QUICK or q)]
+def run_table(picked):
+    """Runs (name, case) pairs, prints the pass/fail table (and the CSV when
+    asked); returns the exit status: 0 when every case passes."""
     if not picked:
-        print("no case selected; cases:", ", ".join(n for n, _, _ in CASES))
+        print("no case selected")
         return 1
     results = []
     with tempfile.TemporaryDirectory() as tmp:
-        for name, _, f in picked:
+        for name, f in picked:
             ok, measured, bound, why = f(tmp)
             results.append((name, ok, measured, bound, why))
             print(f"{'PASS' if ok else 'FAIL'}  {name:38s} {measured}   [bound: {bound}]" +
@@ -437,6 +438,13 @@ def main():
             for name, ok, measured, bound, _ in results:
                 out.write(f'{name},{"pass" if ok else "fail"},"{measured}","{bound}"\n')
     return 0 if all(r[1] for r in results) else 1
+
+
+def main():
+    picked = [(n, f) for n, q, f in CASES if (not ONLY or n in ONLY) and (not QUICK or q)]
+    if not picked:
+        print("cases:", ", ".join(n for n, _, _ in CASES))
+    return run_table(picked)
 
 
 if __name__ == "__main__":

@@ -14,13 +14,12 @@ CI subset (label "fast"); the full table is the "verify" label.
 """
 import os
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "perf"))
 import verify_stiff as vs  # noqa: E402  (Run, the soundness checks)
 
-QUICK, CSV = vs.QUICK, vs.CSV
+QUICK = vs.QUICK
 CASES = []
 
 
@@ -138,22 +137,7 @@ def limiter_needed(tmp):
 
 
 def main():
-    only = set(vs.ONLY)
-    picked = [(n, f) for n, f in CASES if not only or n in only]
-    results = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for name, f in picked:
-            ok, measured, bound, why = f(tmp)
-            results.append((name, ok, measured, bound))
-            print(f"{'PASS' if ok else 'FAIL'}  {name:22s} {measured}   [bound: {bound}]" +
-                  (f"   <- {why}" if why else ""), flush=True)
-    print(f"\n{sum(r[1] for r in results)} of {len(results)} cases pass")
-    if CSV:
-        with open(CSV, "w") as out:
-            out.write("case,result,measured,bound\n")
-            for name, ok, measured, bound in results:
-                out.write(f'{name},{"pass" if ok else "fail"},"{measured}","{bound}"\n')
-    return 0 if results and all(r[1] for r in results) else 1
+    return vs.run_table([(n, f) for n, f in CASES if not vs.ONLY or n in vs.ONLY])
 
 
 if __name__ == "__main__":

@@ -68,7 +68,7 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, double
   // particle active (a global run takes about as many steps as the substeps).
   JsonObject ts;
   const long n = static_cast<long>(s.particles().size());
-  const auto& c = s.step_counts();
+  const StepCounts c = s.step_counts();
   ts.add("mode", std::string(s.individual_steps() ? "individual" : "global"));
   const long updates = s.individual_steps() ? c.updates : n * steps;
   ts.add("particle_updates", updates);
@@ -139,19 +139,24 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
   const std::string out_s = out;
   std::string overrides;
   for (const auto& a : doc.assignments()) overrides += a + "\n";
-  auto write_output = [&]() {
+  // The next snapshot of the series (the run's state, or the last good one) and
+  // the XDMF file listing it; returns its path.
+  auto write_output = [&](const ParticleSet<Dim>& particles, double time, long steps, double last_dt) {
     auto scope = s.times().time(Phase::Output);
     const std::string name = snapshot_name(next_snapshot++);
-    write_snapshot((fs::path(out_s) / name).string(), s.particles(), s.box(), scene.physics,
-                   SnapshotInfo{s.time(), s.steps(), s.last_dt(), doc.text(), scene.name, overrides});
-    entries.push_back({name, s.time(), s.particles().size()});
+    const std::string path = (fs::path(out_s) / name).string();
+    write_snapshot(path, particles, s.box(), scene.physics,
+                   SnapshotInfo{time, steps, last_dt, doc.text(), scene.name, overrides});
+    entries.push_back({name, time, particles.size()});
     write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
+    return path;
   };
+  auto write_state = [&] { write_output(s.particles(), s.time(), s.steps(), s.last_dt()); };
   DiagnosticsCsv diag((fs::path(out) / "diagnostics.csv").string(), !req.restart.empty());
   const Diagnostics d0 = s.diagnostics();
   if (req.restart.empty()) {
     diag.write(0, d0);
-    write_output();
+    write_state();
   }
   std::fprintf(stderr,
                "ksph: %s (%s, %dD): %zu particles, %zu bytes/particle, t %.4g -> %.4g, output in %s\n",
@@ -192,7 +197,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
         }
         progress.update(sm.steps(), sm.time(), sm.last_dt());
       });
-      write_output();
+      write_state();
     }
   } catch (const OutputError&) {
     throw;  // the disk failed: nothing more can be written
@@ -206,13 +211,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
                                 e.what() + (fault.found ? "; first bad " + fault.describe() : "");
     std::string kept;
     if (!last_good.empty()) {
-      const std::string name = snapshot_name(next_snapshot++);
-      write_snapshot((fs::path(out_s) / name).string(), last_good.particles, s.box(), scene.physics,
-                     SnapshotInfo{last_good.time, last_good.steps, last_good.last_dt, doc.text(), scene.name,
-                                  overrides});
-      entries.push_back({name, last_good.time, last_good.particles.size()});
-      write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
-      kept = (fs::path(out_s) / name).string();
+      kept = write_output(last_good.particles, last_good.time, last_good.steps, last_good.last_dt);
       what += "; the last good state (step " + std::to_string(last_good.steps) +
               ", t = " + format_g(last_good.time) + ") is " + kept + " (ksph run --restart " + kept + ")";
     }

@@ -76,6 +76,13 @@ inline double block_length(double dt_min, double dt_max, double left) {
   return left < 2.0 * block ? left : block;
 }
 
+// A particle's step as its criteria give it, at most twice its last step (0: none yet).
+template <int Dim, class Space>
+KOKKOS_INLINE_FUNCTION double capped_step(const StepCriteria<Dim, Space>& crit, int i, double last) {
+  const double d = crit(i);
+  return last > 0.0 ? math::min(d, 2.0 * last) : d;
+}
+
 // What the summary reports about the steps taken.
 struct StepCounts {
   long substeps = 0;
@@ -95,7 +102,15 @@ class BlockTimeline {
   double time_of(Tick t) const {
     return t == kBlockTicks ? t0_ + length_ : t0_ + length_ * std::ldexp(double(t), -kMaxBin);
   }
-  const StepCounts& counts() const { return counts_; }
+  // The counts so far (the steps per bin are counted on the device: copied here, not every substep).
+  StepCounts counts() const {
+    StepCounts c = counts_;
+    if (per_bin_.extent(0)) {
+      auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), per_bin_);
+      for (int b = 0; b <= kMaxBin; ++b) c.per_bin[b] = h(b);
+    }
+    return c;
+  }
   const ActiveSet<Space>& active() const { return active_; }
 
   // A new block at time t, every particle synchronised there: bins from each
@@ -110,8 +125,7 @@ class BlockTimeline {
     Kokkos::parallel_reduce(
         "ksph::bins::criteria", Kokkos::RangePolicy<Space>(0, n),
         KOKKOS_LAMBDA(int i, double& mn, double& mx) {
-          double d = crit(i);
-          if (last(i) > Real(0)) d = math::min(d, 2.0 * static_cast<double>(last(i)));
+          const double d = capped_step(crit, i, static_cast<double>(last(i)));
           mn = math::min(mn, d);
           mx = math::max(mx, d);
         },
@@ -124,9 +138,7 @@ class BlockTimeline {
     Kokkos::parallel_reduce(
         "ksph::bins::start", Kokkos::RangePolicy<Space>(0, n),
         KOKKOS_LAMBDA(int i, int& m) {
-          double d = crit(i);
-          if (last(i) > Real(0)) d = math::min(d, 2.0 * static_cast<double>(last(i)));
-          const int b = bin_for_step(block, d);
+          const int b = bin_for_step(block, capped_step(crit, i, static_cast<double>(last(i))));
           bin(i) = static_cast<Real>(b);
           m = math::max(m, b);
         },
@@ -254,18 +266,17 @@ class BlockTimeline {
     const auto wake = wake_;
     const auto act = active_;
     const auto per_bin = per_bin_;
-    const double block = length_, tick = std::ldexp(length_, -kMaxBin);
+    const double block = length_;
+    const StepTaken step_of = step_taken(ps, next);
     const int floor_bin = aligned_bin(next);
     int too_short = 0;
     Kokkos::parallel_reduce(
         "ksph::bins::assign", Kokkos::RangePolicy<Space>(0, act.count),
         KOKKOS_LAMBDA(int k, int& bad) {
           const int i = act(k);
-          const int old = static_cast<int>(bin(i));
-          const double taken = tick * static_cast<double>(next - step_start(next, old));
-          Kokkos::atomic_add(&per_bin(old), 1L);
-          double d = math::min(crit(i), 2.0 * taken);
-          int b = math::max(bin_for_step(block, d), floor_bin);
+          const double taken = step_of(i);
+          Kokkos::atomic_add(&per_bin(static_cast<int>(bin(i))), 1L);
+          int b = math::max(bin_for_step(block, capped_step(crit, i, taken)), floor_bin);
           if (limiter) b = math::max(b, wake(i));
           last(i) = static_cast<Real>(taken);
           bin(i) = static_cast<Real>(b);
@@ -277,8 +288,6 @@ class BlockTimeline {
           std::to_string(too_short) +
           " particles need a step below 2^-40 of the block: the run has become unstable");
     now_ = next;
-    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), per_bin_);
-    for (int b = 0; b <= kMaxBin; ++b) counts_.per_bin[b] = h(b);
   }
 
   // The length of each active particle's step ending at `next` (its closing kick).

@@ -33,11 +33,6 @@ class ForceRecipe {
     cells_.mark_reordered();
   }
 
-  // The reach map for the current h (a pass whose pairs count within either support).
-  void build_reach(const Particles& ps) {
-    reach_.build(cells_, SupportRadius{ps.scalar(Scalar::SmoothingLength)});
-  }
-
   // Density and h, EOS, IAD, force factors and forces of the active particles
   // (after bin()). Inactive particles are read as they are (predicted).
   void evaluate(Particles& ps, const Box<Dim>& box, const PhysicsOptions& opt, PhaseTimes& times,
@@ -65,7 +60,7 @@ class ForceRecipe {
     auto scope = times.time(Phase::Force);
     update_thermodynamics(ps, opt);
     prepare_forces(ps, opt, factors_);
-    build_reach(ps);
+    reach_.build(cells_, SupportRadius{ps.scalar(Scalar::SmoothingLength)});  // force pairs: either support
     with_force_scheme(opt, [&](auto scheme) { force_pass<decltype(scheme)>(ps, opt, active); });
   }
 
@@ -103,7 +98,6 @@ class ForceRecipe {
   }
 
   const CellList<Dim, Space>& cells() const { return cells_; }
-  typename ReachMap<Dim, Space>::Lookup reach() const { return reach_.lookup(); }
   const VectorView<Dim, Space>& a_new() const { return a_new_; }
   const ScalarView<Space>& rate_new() const { return rate_new_; }
   const DensityReport& density_report() const { return density_report_; }

@@ -58,7 +58,7 @@ class Simulation {
   // one a snapshot may hold and a restart continue from.
   bool synchronised() const { return !individual_steps() || timeline_.synchronised(); }
   // Substeps, particle updates (force evaluations) and steps per bin (individual steps).
-  const StepCounts& step_counts() const { return timeline_.counts(); }
+  StepCounts step_counts() const { return timeline_.counts(); }
 
   // The largest stable global step (or the fixed step of the seed's method).
   double stable_dt() {
@@ -222,7 +222,6 @@ class Simulation {
            (individual_steps() ? timeline_.bytes_per_particle() : 0);
   }
   std::pair<CandidateStats, CandidateStats> candidate_stats() const { return forces_.candidate_stats(ps_); }
-  double typical_h() const { return forces_.typical_h(ps_); }
 
  private:
   void check_dt(double dt) const {
