@@ -17,7 +17,7 @@
 #include "sim/simulation.hpp"
 
 namespace {
-using Space = Kokkos::DefaultExecutionSpace;
+using Space = Kokkos::DefaultHostExecutionSpace;  // the CPU loop shapes run on the host
 
 ksph::PhysicsOptions scheme(const std::string& name) {
   ksph::PhysicsOptions o = ksph::default_method(5.0 / 3.0, 3);

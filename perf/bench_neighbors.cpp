@@ -20,7 +20,7 @@
 
 namespace {
 constexpr int D = 3;
-using Space = Kokkos::DefaultExecutionSpace;
+using Space = Kokkos::DefaultHostExecutionSpace;  // the CPU loop shapes run on the host
 using K = ksph::CubicSpline<D>;
 using Eval = ksph::DensityEval<D, Space, K, false, false>;
 

@@ -12,6 +12,16 @@
 namespace ksph::test {
 namespace {
 
+// The slots of an active set, on the host (a free function: nvcc allows no
+// device lambda inside a test body).
+template <class S>
+auto active_slots(const ActiveSet<S>& a) {
+  IndexView<S> list("list", std::max(1, a.count));
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<S>(0, a.count), KOKKOS_LAMBDA(int k) { list(k) = a(k); });
+  return to_host(list);
+}
+
 TEST(TimeBins, AlignedBinIsTheLongestStepStartingThere) {
   std::mt19937_64 rng(3);
   for (int k = 0; k < 10000; ++k) {
@@ -125,10 +135,7 @@ TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
   for (bool limiter : {true, false}) {
     BlockTimeline<D, S> tl;
     const ActiveSet<S> a = tl.select_active(ps, cells, R, next, limiter);
-    IndexView<S> list("list", std::max(1, a.count));
-    Kokkos::parallel_for(
-        Kokkos::RangePolicy<S>(0, a.count), KOKKOS_LAMBDA(int k) { list(k) = a(k); });
-    auto hl = to_host(list);
+    const auto hl = active_slots(a);
     auto ids = to_host(ps.ids());
     std::set<ParticleId> got;
     for (int k = 0; k < a.count; ++k) got.insert(ids(hl(k)));

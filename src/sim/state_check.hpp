@@ -91,7 +91,9 @@ StateFault check_state(const ParticleSet<Dim, Space>& ps) {
                                                  Kokkos::subview(view, one, Kokkos::ALL));
   };
   f.id = host(ps.ids())(0);
-  const auto hx = host(x), hv = host(v);
+  // Two declarations: in the float build x is double and v float.
+  const auto hx = host(x);
+  const auto hv = host(v);
   for (int d = 0; d < Dim; ++d) f.x[d] = hx(0, d);
   auto report = [&](const std::string& name, double value, const char* expected) {
     if (f.field.empty()) f.field = name, f.value = value, f.expected = expected;
