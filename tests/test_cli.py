@@ -230,7 +230,8 @@ def test_unstable_run_stops_with_the_last_good_state(tmp):
     # a failure whose last good state is sound (a NaN injected at 3/4 of the run,
     # after its middle snapshot): the restart from it ends bitwise where an
     # undisturbed run ends
-    args = ["--set", "time.end=0.05", "--set", "time.snapshots=2"]
+    # (a checkpoint at every step: output.last_good_seconds = 0)
+    args = ["--set", "time.end=0.05", "--set", "time.snapshots=2", "--set", "output.last_good_seconds=0"]
     full = os.path.join(tmp, "full")
     r = ksph("run", os.path.join(INPUTS, "sod_1d.toml"), "--out", full, *args, cwd=tmp)
     expect(r.returncode == 0, f"undisturbed run: {r.stderr[-300:]}")

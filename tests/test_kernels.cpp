@@ -23,9 +23,10 @@ double radial_integral(G g, double rmax, int n = 200000) {
 
 template <class K>
 class KernelTest : public ::testing::Test {};
-using Kernels = ::testing::Types<CubicSpline<1>, CubicSpline<2>, CubicSpline<3>, QuinticSpline<1>,
-                                 QuinticSpline<2>, QuinticSpline<3>, WendlandC2<1>, WendlandC2<2>,
-                                 WendlandC2<3>, WendlandC4<1>, WendlandC4<2>, WendlandC4<3>>;
+using Kernels =
+    ::testing::Types<CubicSpline<1>, CubicSpline<2>, CubicSpline<3>, QuinticSpline<1>, QuinticSpline<2>,
+                     QuinticSpline<3>, WendlandC2<1>, WendlandC2<2>, WendlandC2<3>, WendlandC4<1>,
+                     WendlandC4<2>, WendlandC4<3>, WendlandC6<1>, WendlandC6<2>, WendlandC6<3>>;
 TYPED_TEST_SUITE(KernelTest, Kernels);
 
 TYPED_TEST(KernelTest, IntegratesToOne) {

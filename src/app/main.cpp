@@ -11,9 +11,11 @@
 
 #include "app/default_scene.hpp"
 #include "app/run_scene.hpp"
+#include "app/wait_policy.hpp"
 #include "core/kokkos_args.hpp"
 
 int main(int argc, char** argv) {
+  ksph::apply_wait_policy(argv);        // may run the program again with the wait setting
   setenv("OMP_PROC_BIND", "false", 0);  // quiet Kokkos' binding advice unless the user chose
   // Kokkos also answers a bare --help with its own text: keep --help/-h for ksph,
   // give Kokkos the rest (it removes the --kokkos-* flags it takes).

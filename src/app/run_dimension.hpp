@@ -41,8 +41,8 @@ inline std::string format_g(double v) {
 // conservation and the errors. `healthy`: the state passed its check, so the
 // candidate statistics (a pass over the cell list) may run.
 template <class Sim>
-JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, double wall, long steps,
-                       bool healthy) {
+JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, const LastGoodState& last_good,
+                       double wall, long steps, bool healthy) {
   JsonObject j;
   j.add("scene", scene.name);
   j.add("kind", scene.kind);
@@ -103,8 +103,8 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, double
   j.add("active_terms", active_terms(scene.physics));
   j.add("bytes_per_particle", static_cast<long>(s.particles().bytes_per_particle()));
   j.add("scratch_bytes_per_particle", static_cast<long>(s.scratch_bytes_per_particle()));
-  j.add("last_good_bytes_per_particle",
-        static_cast<long>(scene.last_good_every > 0 ? s.particles().bytes_per_particle() : 0));
+  j.add("last_good_checkpoints", last_good.checkpoints());
+  j.add("last_good_checkpoint_seconds", last_good.checkpoint_seconds());
   j.add("restarted_from", req.restart);
   return j;
 }
@@ -151,12 +151,19 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
     write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
     return path;
   };
-  auto write_state = [&] { write_output(s.particles(), s.time(), s.steps(), s.last_dt()); };
+  LastGoodState last_good(out, scene.last_good_every, scene.last_good_seconds);
+  auto write_state = [&] {
+    last_good.snapshot_coming();
+    last_good.snapshot_written(write_output(s.particles(), s.time(), s.steps(), s.last_dt()), s.time(),
+                               s.steps());
+  };
   DiagnosticsCsv diag((fs::path(out) / "diagnostics.csv").string(), !req.restart.empty());
   const Diagnostics d0 = s.diagnostics();
   if (req.restart.empty()) {
     diag.write(0, d0);
     write_state();
+  } else {
+    last_good.snapshot_written(req.restart, s.time(), s.steps());
   }
   std::fprintf(stderr,
                "ksph: %s (%s, %dD): %zu particles, %zu bytes/particle, t %.4g -> %.4g, output in %s\n",
@@ -168,9 +175,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
   const auto t0 = std::chrono::steady_clock::now();
   const long first_step = s.steps();
   int max_unconverged = 0;
-  LastGoodState<Dim> last_good;
   const long nan_step = injected_nan_step();
-  if (scene.last_good_every > 0) last_good.save(s);
   auto seconds_so_far = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
@@ -185,9 +190,15 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
               "step " + std::to_string(sm.steps()) + ", t = " + format_g(sm.time()) + ": " + fault.describe(),
               fault);
         // only a synchronised state can be restarted (individual steps: every block's end)
-        if (scene.last_good_every > 0 && sm.synchronised() &&
-            (sm.individual_steps() || sm.steps() % scene.last_good_every == 0))
-          last_good.save(sm);
+        if (sm.synchronised() && last_good.due(sm.steps())) {
+          auto scope = s.times().time(Phase::Output);
+          last_good.keep(sm.time(), sm.steps(), [&](const std::string& path) {
+            write_snapshot(
+                path, sm.particles(), sm.box(), scene.physics,
+                SnapshotInfo{sm.time(), sm.steps(), sm.last_dt(), doc.text(), scene.name, overrides},
+                "last_good");
+          });
+        }
         max_unconverged = std::max(max_unconverged, sm.last_density_report().unconverged);
         // individual steps: a row at every synchronised time (between them some
         // particles are only predicted), global steps: every diagnostics_every steps
@@ -211,9 +222,16 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
                                 e.what() + (fault.found ? "; first bad " + fault.describe() : "");
     std::string kept;
     if (!last_good.empty()) {
-      kept = write_output(last_good.particles, last_good.time, last_good.steps, last_good.last_dt);
-      what += "; the last good state (step " + std::to_string(last_good.steps) +
-              ", t = " + format_g(last_good.time) + ") is " + kept + " (ksph run --restart " + kept + ")";
+      bool renamed = false;
+      const std::string name = snapshot_name(next_snapshot);
+      kept = last_good.hand_over((fs::path(out_s) / name).string(), renamed);
+      if (renamed) {  // the checkpoint joins the series
+        ++next_snapshot;
+        entries.push_back({name, last_good.time(), s.particles().size()});
+        write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
+      }
+      what += "; the last good state (step " + std::to_string(last_good.steps()) +
+              ", t = " + format_g(last_good.time()) + ") is " + kept + " (ksph run --restart " + kept + ")";
     }
     JsonObject failure;
     failure.add("message", std::string(e.what()));
@@ -226,14 +244,15 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
       failure.add("expected", fault.expected);
     }
     failure.add("last_good_snapshot", kept);
-    failure.add("last_good_time", last_good.empty() ? 0.0 : last_good.time);
-    JsonObject j = run_summary(scene, req, s, seconds_so_far(), s.steps() - first_step, false);
+    failure.add("last_good_time", last_good.empty() ? 0.0 : last_good.time());
+    JsonObject j = run_summary(scene, req, s, last_good, seconds_so_far(), s.steps() - first_step, false);
     j.add("status", std::string("failed"));
     j.add_object("failure", failure);
     write_file_atomically((fs::path(out) / "summary.json").string(), j.str() + "\n", "summary");
     throw RunFailure("the run failed at " + what + "; summary.json marks it failed");
   }
   progress.finish();
+  last_good.discard();
   const double wall = seconds_so_far();
   const Diagnostics d1 = s.diagnostics();
 
@@ -256,7 +275,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
       write_file_atomically((fs::path(out) / name).string(), text, "profile");
   }
   const long steps = s.steps() - first_step;
-  JsonObject j = run_summary(scene, req, s, wall, steps, true);
+  JsonObject j = run_summary(scene, req, s, last_good, wall, steps, true);
   j.add("status", std::string("completed"));
   JsonObject cons;
   cons.add("mass_initial", d0.mass);
@@ -308,10 +327,10 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
     std::string terms;
     for (const auto& t : active_terms(scene.physics)) terms += (terms.empty() ? "" : ", ") + t;
     std::printf(
-        "%s: ok: %s, kind %s, %dD, %zu particles, %zu bytes/particle (+%zu for the last good state), t_end "
+        "%s: ok: %s, kind %s, %dD, %zu particles, %zu bytes/particle, t_end "
         "%g, %zu snapshots -> %s\n  time steps: %s\n  terms: %s\n",
-        doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, ic.size(), bytes,
-        scene.last_good_every > 0 ? bytes : 0, scene.t_end, scene.output_times.size() + 1, out.c_str(),
+        doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, ic.size(), bytes, scene.t_end,
+        scene.output_times.size() + 1, out.c_str(),
         scene.physics.individual_steps_active()
             ? (scene.physics.step_limiter ? "individual (power-of-two bins, limiter on)"
                                           : "individual (power-of-two bins, limiter OFF)")

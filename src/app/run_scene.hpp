@@ -36,9 +36,10 @@ inline std::vector<std::string> active_terms(const PhysicsOptions& o) {
   t.push_back(std::string("kernel:") + kernel_name(o.kernel));
   if (o.viscosity == Viscosity::SignalVelocity) t.push_back("viscosity:signal_velocity");
   if (o.viscosity == Viscosity::Classic) t.push_back("viscosity:classic");
-  if (o.has_alpha_field()) t.push_back("switch:morris_monaghan");
+  if (o.has_alpha_field()) t.push_back(std::string("switch:") + switch_name(o.viscosity_switch));
   if (o.balsara_active()) t.push_back("switch:balsara");
-  if (o.conduction_active()) t.push_back("conductivity:price2008");
+  if (o.conduction_active())
+    t.push_back(o.conductivity_switch_active() ? "conductivity:sphenix" : "conductivity:price2008");
   if (o.gradient == Gradient::IAD) t.push_back("gradient:iad");
   t.push_back(o.fixed_dt > 0 ? "dt:fixed" : "dt:cfl");
   if (o.individual_steps_active()) t.push_back(o.step_limiter ? "dt:individual+limiter" : "dt:individual");

@@ -22,8 +22,9 @@ enum class Scalar : int {
   CurlV,           // |curl v| (Balsara switch)
   SignalSpeed,     // max signal velocity over neighbours (time step)
   NeighborCount,
-  TimeBin,   // individual steps: the particle's bin in the current block (step = block / 2^bin)
-  TimeStep,  // individual steps: the length of the particle's last completed step
+  TimeBin,         // individual steps: the particle's bin in the current block (step = block / 2^bin)
+  TimeStep,        // individual steps: the length of the particle's last completed step
+  DiffusionAlpha,  // per-particle conductivity coefficient of a conductivity switch
   Count
 };
 
@@ -36,7 +37,7 @@ inline constexpr int kVectorCount = static_cast<int>(Vector::Count);
 inline constexpr std::array<std::string_view, kScalarCount> kScalarNames = {
     "Masses",       "Density",     "SmoothingLength", "InternalEnergy", "Entropy",   "Pressure",
     "SoundSpeed",   "Omega",       "ThermalRate",     "ViscosityAlpha", "AlphaRate", "VelocityDivergence",
-    "VelocityCurl", "SignalSpeed", "NeighborCount",   "TimeBin",        "TimeStep"};
+    "VelocityCurl", "SignalSpeed", "NeighborCount",   "TimeBin",        "TimeStep",  "DiffusionAlpha"};
 inline constexpr std::array<std::string_view, kVectorCount> kVectorNames = {"Coordinates", "Velocities",
                                                                             "Accelerations"};
 

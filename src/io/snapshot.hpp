@@ -58,7 +58,8 @@ inline std::string disk_cause(int e) {
 
 template <int Dim, class Space>
 void write_snapshot_file(const std::string& path, const std::string& tmp, const ParticleSet<Dim, Space>& ps,
-                         const Box<Dim>& box, const PhysicsOptions& opt, const SnapshotInfo& info) {
+                         const Box<Dim>& box, const PhysicsOptions& opt, const SnapshotInfo& info,
+                         const std::string& fault_kind) {
   const std::size_t n = ps.size();
   h5::Handle file(h5::create_file(tmp), H5Fclose, "create " + tmp);
   {
@@ -91,7 +92,7 @@ void write_snapshot_file(const std::string& path, const std::string& tmp, const 
       h5::write_string_attribute(g, "SceneOverrides", info.scene_overrides);
       h5::write_string_attribute(g, "Code", "ksph");
     }
-    injected_fault("snapshot", path);  // tests: fail with the header written, the data not
+    injected_fault(fault_kind, path);  // tests: fail with the header written, the data not
     h5::Handle part(H5Gcreate2(file.id(), "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                     "create /PartType0");
     for (int v = 0; v < kVectorCount; ++v) {
@@ -136,11 +137,12 @@ void write_snapshot_file(const std::string& path, const std::string& tmp, const 
 
 template <int Dim, class Space>
 void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, const Box<Dim>& box,
-                    const PhysicsOptions& opt, const SnapshotInfo& info) {
+                    const PhysicsOptions& opt, const SnapshotInfo& info,
+                    const std::string& fault_kind = "snapshot") {
   const std::string tmp = path + ".tmp";
   try {
     errno = 0;
-    detail::write_snapshot_file(path, tmp, ps, box, opt, info);
+    detail::write_snapshot_file(path, tmp, ps, box, opt, info, fault_kind);
   } catch (const OutputError&) {
     std::remove(tmp.c_str());
     throw;

@@ -51,13 +51,11 @@ struct Eos {
   static Eos from(const PhysicsOptions& o) { return Eos{o.formulation, o.gamma, o.sound_speed}; }
 };
 
-// P and c for every particle; the Morris & Monaghan (1997) alpha source and decay.
+// P and c for every particle (an inactive one's from its predicted rho and u).
 template <int Dim, class Space>
 void update_thermodynamics(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& opt) {
   const auto f = FluidViews<Dim, Space>::from(ps);
   const Eos eos = Eos::from(opt);
-  const bool alpha_switch = opt.has_alpha_field();
-  const double amin = opt.alpha_min, amax = opt.alpha_max, decay = opt.switch_decay;
   Kokkos::parallel_for(
       "ksph::eos", Kokkos::RangePolicy<Space>(0, ps.size()), KOKKOS_LAMBDA(int i) {
         const double rho = f.rho(i);
@@ -66,11 +64,6 @@ void update_thermodynamics(const ParticleSet<Dim, Space>& ps, const PhysicsOptio
         const double P = eos.pressure(rho, thermal);
         f.P(i) = P;
         f.c(i) = eos.sound_speed(rho, P);
-        if (alpha_switch) {
-          const double a = f.alpha(i);
-          const double source = (f.divv(i) < 0.0 ? -f.divv(i) : 0.0) * (amax - a);
-          f.alpha_rate(i) = source - (a - amin) * decay * f.c(i) / f.h(i);
-        }
       });
 }
 

@@ -4,14 +4,16 @@
 // Phantom writes it: q = -rho alpha v_sig (v_ij . r_hat) / 2 for approaching
 // pairs) or the classic Monaghan & Gingold (1983) Pi_ij of the seed report,
 // the Balsara (1995) shear limiter, and artificial conductivity on u (Price
-// 2008). Every pair term is antisymmetric, so momentum is conserved to round-off.
+// 2008) with each particle's coefficient (constant, or a conductivity switch's:
+// the pair takes the pressure-weighted mean, as SPHENIX does). Every pair term
+// is antisymmetric, so momentum is conserved to round-off.
 //
 // Two stages: prepare_forces() computes each particle's factors once (1/h,
-// P/(Omega rho^2), 1/(Omega rho), alpha times the Balsara factor, 1/Omega);
+// P/(Omega rho^2), 1/(Omega rho), alpha times the Balsara factor, 1/Omega,
+// alpha_u P);
 // ForceEval's pair() then reads them for i and j. The viscosity form, the
 // conductivity and the gradient (kernel or IAD) are template parameters
 // (physics/force_scheme.hpp picks them from the run's options).
-#include "neighbors/reach.hpp"
 #include "physics/density.hpp"
 #include "physics/eos.hpp"
 #include "physics/iad.hpp"
@@ -22,7 +24,7 @@ struct SignalVelocityViscosity {};  // Monaghan (1997); also "no viscosity" with
 struct ClassicViscosity {};         // Monaghan & Gingold (1983)
 
 struct ForceSettings {
-  Real beta, alpha_u, gamma;
+  Real beta, gamma;
   Formulation form;
   Real adiabatic;  // 1: the thermal rate is du/dt (all heating), 0: the entropy's (dissipation only)
 };
@@ -30,7 +32,7 @@ struct ForceSettings {
 // Per-particle factors, computed once per step before the pair loop.
 template <int Dim, class Space>
 struct ForceFactors {
-  ScalarView<Space> inv_h, pre, g, alpha, inv_omega;  // inv_omega: conductivity only
+  ScalarView<Space> inv_h, pre, g, alpha, inv_omega, au;  // inv_omega, au: conductivity only
 
   void allocate(std::size_t n, bool conduction) {
     if (inv_h.extent(0) >= padded(n)) return;
@@ -38,9 +40,12 @@ struct ForceFactors {
     pre = ScalarView<Space>("ksph::force::pre", padded(n));
     g = ScalarView<Space>("ksph::force::g", padded(n));
     alpha = ScalarView<Space>("ksph::force::alpha", padded(n));
-    if (conduction) inv_omega = ScalarView<Space>("ksph::force::inv_omega", padded(n));
+    if (conduction) {
+      inv_omega = ScalarView<Space>("ksph::force::inv_omega", padded(n));
+      au = ScalarView<Space>("ksph::force::au", padded(n));
+    }
   }
-  std::size_t bytes_per_particle() const { return sizeof(Real) * (4 + (inv_omega.extent(0) > 0 ? 1 : 0)); }
+  std::size_t bytes_per_particle() const { return sizeof(Real) * (4 + (inv_omega.extent(0) > 0 ? 2 : 0)); }
 };
 
 template <int Dim, class Space>
@@ -51,8 +56,9 @@ void prepare_forces(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& o,
   const auto F = ff;
   const bool grad_h = o.smoothing == SmoothingMode::Adaptive && o.gradient == Gradient::Kernel;
   const bool visc = o.viscosity != Viscosity::None, field = o.has_alpha_field(), balsara = o.balsara_active();
-  const bool cond = o.conduction_active();
-  const Real alpha0 = static_cast<Real>(o.alpha);
+  const bool cond = o.conduction_active(), cond_switch = o.conductivity_switch_active();
+  const Real alpha0 = static_cast<Real>(o.alpha), alpha_u = static_cast<Real>(o.alpha_u);
+  const auto alpha_d = cond_switch ? ps.scalar(Scalar::DiffusionAlpha) : ScalarView<Space>();
   Kokkos::parallel_for(
       "ksph::force::prepare", Kokkos::RangePolicy<Space>(0, ps.size()), KOKKOS_LAMBDA(int i) {
         const Real rho = f.rho(i), h = f.h(i);
@@ -66,7 +72,10 @@ void prepare_forces(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& o,
           a *= dv / (dv + f.curlv(i) + Real(1e-4) * f.c(i) / h);
         }
         F.alpha(i) = a;
-        if (cond) F.inv_omega(i) = Real(1) / omega;
+        if (cond) {
+          F.inv_omega(i) = Real(1) / omega;
+          F.au(i) = (cond_switch ? alpha_d(i) : alpha_u) * f.P(i);
+        }
       });
 }
 
@@ -76,22 +85,22 @@ struct ForceEval {
   // j values, in this order (present ones only)
   static constexpr int jM = 0, jIH = 1, jV = 2, jRho = jV + Dim, jC = jRho + 1, jPre = jC + 1, jG = jPre + 1,
                        jA = jG + 1, jH = jA + 1;
-  static constexpr int jU = jH + (classic ? 1 : 0), jP = jU + 1, jIOm = jP + 1;
-  static constexpr int jMat = jU + (Cond ? 3 : 0), jOk = jMat + Dim * Dim;
+  static constexpr int jU = jH + (classic ? 1 : 0), jP = jU + 1, jIOm = jP + 1, jAu = jIOm + 1;
+  static constexpr int jMat = jU + (Cond ? 4 : 0), jOk = jMat + Dim * Dim;
   static constexpr int n_j = jMat + (IAD ? Dim * Dim + 1 : 0);
   enum Sum { Du = Dim };  // a_i (Dim), then the thermal rate's sum
   static constexpr int n_sum = Dim + 1;
   static constexpr int n_max = 1;          // signal velocity
   static constexpr bool symmetric = true;  // pair_sym(): each pair once (HalfShell)
   struct I {
-    Real m, h, inv_h, v[Dim], rho, c, pre, g, alpha, u, P, inv_omega, ok;
+    Real m, h, inv_h, v[Dim], rho, c, pre, g, alpha, u, P, inv_omega, au, ok;
     Real C[IAD ? Dim * Dim : 1];
   };
 
   FluidViews<Dim, Space> f;
   ForceFactors<Dim, Space> ff;
   IadMatrices<Dim, Space> iad;
-  typename ReachMap<Dim, Space>::Lookup reach;
+  ScalarView<Space> search;  // each particle's search radius (neighbors/far_reach.hpp)
   ForceSettings s;
   VectorView<Dim, Space> a_out;
   ScalarView<Space> rate_out;
@@ -103,19 +112,15 @@ struct ForceEval {
     iv.inv_h = ff.inv_h(i);
     for (int d = 0; d < Dim; ++d) iv.v[d] = f.v(i, d);
     iv.rho = f.rho(i), iv.c = f.c(i), iv.pre = ff.pre(i), iv.g = ff.g(i), iv.alpha = ff.alpha(i);
-    if constexpr (Cond) iv.u = f.u(i), iv.P = f.P(i), iv.inv_omega = ff.inv_omega(i);
+    if constexpr (Cond) iv.u = f.u(i), iv.P = f.P(i), iv.inv_omega = ff.inv_omega(i), iv.au = ff.au(i);
     if constexpr (IAD) {
       iv.ok = iad.ok(i);
       for (int k = 0; k < Dim * Dim; ++k) iv.C[k] = iad.C(i, k);
     }
     return iv;
   }
-  // Pairs count while r < max(H_i, H_j): search out to the largest support that reaches i.
-  KOKKOS_INLINE_FUNCTION double radius(int i, const I& iv) const {
-    double x[Dim];
-    for (int d = 0; d < Dim; ++d) x[d] = f.x(i, d);
-    return math::max(K::radius * static_cast<double>(iv.h), reach(x));
-  }
+  // Pairs count while r < max(H_i, H_j): out to the largest support that reaches i.
+  KOKKOS_INLINE_FUNCTION double radius(int i, const I&) const { return static_cast<double>(search(i)); }
   const Real* j_field(int k) const {
     if (k == jM) return f.m.data();
     if (k == jIH) return ff.inv_h.data();
@@ -129,6 +134,7 @@ struct ForceEval {
     if (Cond && k == jU) return f.u.data();
     if (Cond && k == jP) return f.P.data();
     if (Cond && k == jIOm) return ff.inv_omega.data();
+    if (Cond && k == jAu) return ff.au.data();
     if (IAD && k >= jMat && k < jOk) return iad.C.data() + (k - jMat) * iad.C.stride(1);
     return iad.ok.data();
   }
@@ -212,9 +218,12 @@ struct ForceEval {
     // adiabatic heating: a factor, not a branch (a branch on a constant stops g++ vectorising)
     du_i += s.adiabatic * iv.pre * vgi, du_j += s.adiabatic * jv[jPre] * vgj;
     if constexpr (Cond) {
-      const Real inv_rhobar = Real(2) / (iv.rho + rhoj);  // one division per pair
+      // alpha_u of the pair: (alpha_i P_i + alpha_j P_j) / (P_i + P_j); one division per pair
+      const Real Psum = iv.P + jv[jP], rhosum = iv.rho + rhoj;
+      const Real d = Real(1) / (rhosum * Psum + Real(1e-30));
+      const Real inv_rhobar = Real(2) * Psum * d, alpha_u = (iv.au + jv[jAu]) * rhosum * d;
       const Real vsig_u = math::sqrt(math::fabs(iv.P - jv[jP]) * inv_rhobar);
-      const Real cond = s.alpha_u * vsig_u * (iv.u - jv[jU]) * inv_rhobar * Real(0.5) * r *
+      const Real cond = alpha_u * vsig_u * (iv.u - jv[jU]) * inv_rhobar * Real(0.5) * r *
                         (Gi * iv.inv_omega + Gj * jv[jIOm]);
       du_i += cond, du_j -= cond;
     }
@@ -249,7 +258,7 @@ struct ForceEval {
 
 inline ForceSettings force_settings(const PhysicsOptions& o) {
   return ForceSettings{static_cast<Real>(o.viscosity == Viscosity::None ? 0.0 : o.beta),
-                       static_cast<Real>(o.alpha_u), static_cast<Real>(o.gamma), o.formulation,
+                       static_cast<Real>(o.gamma), o.formulation,
                        o.formulation == Formulation::Energy ? Real(1) : Real(0)};
 }
 

@@ -2,7 +2,8 @@
 // SPH kernels W(r, h) = sigma_d / h^d * f(q), q = r / h, support q < radius.
 // h is the smoothing length in Phantom's convention: the cubic M4 and the
 // Wendland kernels reach to 2h, the quintic M6 to 3h. Wendland constants from
-// Dehnen & Aly (2012), rescaled from support H = 2h.
+// Dehnen & Aly (2012), rescaled from support H = 2h. A new kernel: a struct
+// here and one line in physics/kernel_dispatch.hpp.
 #include "core/kokkos_compat.hpp"
 #include "core/types.hpp"
 
@@ -159,6 +160,33 @@ struct WendlandC4 : KernelBase<WendlandC4<Dim>, Dim> {
   }
 };
 
-enum class KernelType { Cubic, Quintic, WendlandC2, WendlandC4 };
+// Wendland C6: (1-x)^8 (1+8x+25x^2+32x^3) in 2D/3D, (1-x)^7 (1+7x+19x^2+21x^3) in 1D.
+template <int Dim>
+struct WendlandC6 : KernelBase<WendlandC6<Dim>, Dim> {
+  static constexpr const char* name = "wendland_c6";
+  static constexpr double radius = 2.0;
+  static constexpr double sigma = Dim == 1 ? (55.0 / 32.0) / 2.0
+                                           : (Dim == 2 ? (78.0 / (7.0 * kernel_detail::kPi)) / 4.0
+                                                       : (1365.0 / (64.0 * kernel_detail::kPi)) / 8.0);
+  KOKKOS_FORCEINLINE_FUNCTION static Real f(Real q) {
+    using namespace kernel_detail;
+    const Real x = Real(0.5) * q, a = pos(Real(1) - x), a2 = a * a, a4 = a2 * a2;
+    if constexpr (Dim == 1)
+      return a4 * pow3(a) * (Real(1) + x * (Real(7) + x * (Real(19) + Real(21) * x)));
+    else
+      return a4 * a4 * (Real(1) + x * (Real(8) + x * (Real(25) + Real(32) * x)));
+  }
+  KOKKOS_FORCEINLINE_FUNCTION static Real df(Real q) { return q * df_over_q(q); }
+  KOKKOS_FORCEINLINE_FUNCTION static Real df_over_q(Real q) {  // (1/q) d f / d q; x = q / 2 divides out
+    using namespace kernel_detail;
+    const Real x = Real(0.5) * q, a = pos(Real(1) - x), a2 = a * a, a3 = a2 * a;
+    if constexpr (Dim == 1)
+      return Real(-1.5) * (Real(3) + x * (Real(18) + Real(35) * x)) * a3 * a3;
+    else
+      return Real(-5.5) * (Real(1) + x * (Real(7) + Real(16) * x)) * a3 * a3 * a;
+  }
+};
+
+enum class KernelType { Cubic, Quintic, WendlandC2, WendlandC4, WendlandC6 };
 
 }  // namespace ksph

@@ -6,14 +6,18 @@
 
 #include "core/fields.hpp"
 #include "physics/kernels.hpp"
+#include "physics/switches/registry.hpp"
 
 namespace ksph {
 
 enum class SmoothingMode { Fixed, Adaptive };
 enum class Formulation { Energy, Entropy, Isothermal };
 enum class Viscosity { None, SignalVelocity, Classic };  // Monaghan 1997 / Monaghan & Gingold 1983
-enum class ViscositySwitch { None, MorrisMonaghan };
 enum class Gradient { Kernel, IAD };
+// Conductivity coefficient: constant alpha_u (Price 2008), or per particle,
+// raised by the Laplacian of u and switched off in viscous flow (SPHENIX,
+// Borrow et al. 2022; physics/conductivity_switch.hpp).
+enum class ConductivitySwitch { None, Sphenix };
 
 struct PhysicsOptions {
   KernelType kernel = KernelType::WendlandC4;
@@ -31,12 +35,14 @@ struct PhysicsOptions {
   double alpha = 1.0;  // constant alpha, or the initial alpha of a switch
   double beta = 2.0;   // signal-velocity beta (SignalVelocity), mu^2 coefficient (Classic)
   ViscositySwitch viscosity_switch = ViscositySwitch::MorrisMonaghan;
-  double alpha_min = 0.1, alpha_max = 1.0;
-  double switch_decay = 0.1;  // Morris & Monaghan: tau = h / (decay * c)
+  double alpha_min = MorrisMonaghanSwitch::alpha_min, alpha_max = MorrisMonaghanSwitch::alpha_max;
+  double switch_decay = MorrisMonaghanSwitch::decay;  // what decay means: the switch's header
   bool balsara = false;
 
   bool conductivity = true;  // Price (2008), on u; Energy formulation only
-  double alpha_u = 1.0;
+  double alpha_u = 1.0;      // constant coefficient, or the switch's maximum
+  ConductivitySwitch conductivity_switch = ConductivitySwitch::None;
+  double alpha_u_min = 0.0, beta_u = 1.0;  // the switch's floor and growth factor
 
   Gradient gradient = Gradient::Kernel;
 
@@ -55,14 +61,19 @@ struct PhysicsOptions {
   }
 
   bool has_alpha_field() const {
-    return viscosity != Viscosity::None && viscosity_switch == ViscositySwitch::MorrisMonaghan;
+    return viscosity != Viscosity::None && viscosity_switch != ViscositySwitch::None;
   }
+  // the switch keeps d alpha / dt for the drift
+  bool has_alpha_rate() const { return has_alpha_field() && switch_defaults(viscosity_switch).has_rate; }
   bool balsara_active() const { return viscosity != Viscosity::None && balsara; }
   // div v also predicts an inactive particle's h and rho under individual steps.
   bool needs_velocity_divergence() const {
     return has_alpha_field() || balsara_active() || individual_steps_active();
   }
   bool conduction_active() const { return conductivity && formulation == Formulation::Energy; }
+  bool conductivity_switch_active() const {
+    return conduction_active() && conductivity_switch != ConductivitySwitch::None;
+  }
 
   // Throws std::invalid_argument with the offending option.
   void validate() const {
@@ -79,6 +90,8 @@ struct PhysicsOptions {
     if (!(accel_factor > 0.0)) fail("accel_factor must be > 0");
     if (fixed_dt < 0.0) fail("fixed dt must be >= 0");
     if (alpha_u < 0.0) fail("alpha_u must be >= 0");
+    if (alpha_u_min < 0.0 || alpha_u_min > alpha_u || beta_u < 0.0)
+      fail("need 0 <= alpha_u_min <= alpha_u and beta_u >= 0");
   }
 
   // The per-particle attributes this physics reads or writes.
@@ -96,8 +109,10 @@ struct PhysicsOptions {
     if (formulation == Formulation::Entropy) f.add(Scalar::Entropy).add(Scalar::ThermalRate);
     if (needs_velocity_divergence()) f.add(Scalar::DivV);
     if (balsara_active()) f.add(Scalar::CurlV);
-    if (has_alpha_field()) f.add(Scalar::ViscosityAlpha).add(Scalar::AlphaRate);
+    if (has_alpha_field()) f.add(Scalar::ViscosityAlpha);
+    if (has_alpha_rate()) f.add(Scalar::AlphaRate);
     if (individual_steps_active()) f.add(Scalar::TimeBin).add(Scalar::TimeStep);
+    if (conductivity_switch_active()) f.add(Scalar::DiffusionAlpha);
     return f;
   }
 };

@@ -22,19 +22,13 @@ struct Scene {
   std::string out_dir;
   int diagnostics_every = 1;
   int progress_seconds = 2;
-  int last_good_every = 1;  // steps between copies of the last sound state (0: none kept)
+  int last_good_every = 1;        // steps between checkpoints of the last sound state (0: none kept)
+  double last_good_seconds = -1;  // wall seconds between them (< 0: automatic, ~2 % of the run)
 };
 
 // eta for the generators' first guess of h (fixed-h runs override h anyway).
 inline double initial_eta(const Scene& s) {
   return s.physics.smoothing == SmoothingMode::Adaptive ? s.physics.eta : 1.2;
-}
-
-inline KernelType parse_kernel(const std::string& k) {
-  if (k == "cubic") return KernelType::Cubic;
-  if (k == "quintic") return KernelType::Quintic;
-  if (k == "wendland_c2") return KernelType::WendlandC2;
-  return KernelType::WendlandC4;
 }
 
 inline const char* formulation_name(Formulation f) {
@@ -59,8 +53,7 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_de
   } else {
     o.gamma = doc.get_double_in("physics.gamma", def.gamma, 1.0, 1e300);
   }
-  o.kernel = parse_kernel(doc.get_choice("physics.kernel", kernel_name(def.kernel),
-                                         {"cubic", "quintic", "wendland_c2", "wendland_c4"}));
+  o.kernel = *kernel_of_name(doc.get_choice("physics.kernel", kernel_name(def.kernel), kernel_names()));
   const std::string smoothing =
       doc.get_choice("physics.smoothing", def.smoothing == SmoothingMode::Fixed ? "fixed" : "adaptive",
                      {"adaptive", "fixed"});
@@ -90,20 +83,25 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_de
   o.viscosity =
       visc == "none" ? Viscosity::None : (visc == "classic" ? Viscosity::Classic : Viscosity::SignalVelocity);
   if (o.viscosity != Viscosity::None) {
-    o.alpha = doc.get_double_in("physics.viscosity.alpha", def.alpha, 0.0, 1e300, true);
     o.beta = doc.get_double_in("physics.viscosity.beta", def.beta, 0.0, 1e300, true);
     o.balsara = doc.get_bool("physics.viscosity.balsara", def.balsara);
-    const std::string sw =
-        doc.get_choice("physics.viscosity.switch",
-                       o.viscosity == Viscosity::Classic || def.viscosity_switch == ViscositySwitch::None
-                           ? "none"
-                           : "morris_monaghan",
-                       {"morris_monaghan", "none"});
-    o.viscosity_switch = sw == "none" ? ViscositySwitch::None : ViscositySwitch::MorrisMonaghan;
+    const std::string sw = doc.get_choice(
+        "physics.viscosity.switch",
+        o.viscosity == Viscosity::Classic ? "none" : switch_name(def.viscosity_switch), switch_names());
+    o.viscosity_switch = *switch_of_name(sw);
+    // a switch's parameters default to the method's when it is the method's switch, else to its own
+    const bool own =
+        o.viscosity_switch == def.viscosity_switch || o.viscosity_switch == ViscositySwitch::None;
+    o.alpha = doc.get_double_in("physics.viscosity.alpha",
+                                own ? def.alpha : switch_defaults(o.viscosity_switch).alpha_initial, 0.0,
+                                1e300, true);
     if (o.viscosity_switch != ViscositySwitch::None) {
-      o.alpha_min = doc.get_double_in("physics.viscosity.alpha_min", def.alpha_min, 0.0, 1e300, true);
-      o.alpha_max = doc.get_double_in("physics.viscosity.alpha_max", def.alpha_max, 0.0, 1e300, true);
-      o.switch_decay = doc.get_double_in("physics.viscosity.decay", def.switch_decay, 0.0, 1e300);
+      const SwitchDefaults sd =
+          own ? SwitchDefaults{def.alpha, def.alpha_min, def.alpha_max, def.switch_decay, false}
+              : switch_defaults(o.viscosity_switch);
+      o.alpha_min = doc.get_double_in("physics.viscosity.alpha_min", sd.alpha_min, 0.0, 1e300, true);
+      o.alpha_max = doc.get_double_in("physics.viscosity.alpha_max", sd.alpha_max, 0.0, 1e300, true);
+      o.switch_decay = doc.get_double_in("physics.viscosity.decay", sd.decay, 0.0, 1e300);
       if (o.alpha_max < o.alpha_min)
         doc.fail_value("physics.viscosity.alpha_max", "a number >= alpha_min", o.alpha_max);
     }
@@ -112,8 +110,20 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_de
   }
   if (o.formulation == Formulation::Energy) {
     o.conductivity = doc.get_bool("physics.conductivity.enabled", def.conductivity);
-    if (o.conductivity)
+    if (o.conductivity) {
       o.alpha_u = doc.get_double_in("physics.conductivity.alpha_u", def.alpha_u, 0.0, 1e300, true);
+      o.conductivity_switch =
+          doc.get_choice("physics.conductivity.switch",
+                         def.conductivity_switch == ConductivitySwitch::Sphenix ? "sphenix" : "none",
+                         {"none", "sphenix"}) == "sphenix"
+              ? ConductivitySwitch::Sphenix
+              : ConductivitySwitch::None;
+      if (o.conductivity_switch != ConductivitySwitch::None) {
+        o.alpha_u_min =
+            doc.get_double_in("physics.conductivity.alpha_u_min", def.alpha_u_min, 0.0, o.alpha_u, true);
+        o.beta_u = doc.get_double_in("physics.conductivity.beta_u", def.beta_u, 0.0, 1e300, true);
+      }
+    }
   } else {
     o.conductivity = false;
   }
@@ -149,6 +159,8 @@ inline Scene read_scene(SceneDoc& doc, const std::string& default_name,
   s.diagnostics_every = static_cast<int>(doc.get_int("output.diagnostics_every", 1, 1));
   s.progress_seconds = static_cast<int>(doc.get_int("output.progress_seconds", 2, 0));
   s.last_good_every = static_cast<int>(doc.get_int("output.last_good_every", 1, 0));
+  if (doc.has("output.last_good_seconds"))
+    s.last_good_seconds = doc.get_double_in("output.last_good_seconds", 0.0, 0.0, 1e300, true);
   return s;
 }
 

@@ -196,11 +196,16 @@ std::string SceneDoc::get_string(const std::string& key, const std::string& fall
 
 std::string SceneDoc::get_choice(const std::string& key, const std::string& fallback,
                                  std::initializer_list<const char*> choices) {
+  return get_choice(key, fallback, std::vector<std::string>(choices.begin(), choices.end()));
+}
+
+std::string SceneDoc::get_choice(const std::string& key, const std::string& fallback,
+                                 const std::vector<std::string>& choices) {
   const std::string v = get_string(key, fallback);
-  for (const char* c : choices)
+  for (const auto& c : choices)
     if (v == c) return v;
   std::string list;
-  for (const char* c : choices) list += std::string(list.empty() ? "" : ", ") + "\"" + c + "\"";
+  for (const auto& c : choices) list += std::string(list.empty() ? "" : ", ") + "\"" + c + "\"";
   throw SceneError(impl_->where(key, impl_->node(key)) + "key '" + key + "': expected one of " + list +
                    ", got \"" + v + "\"" + Impl::suggestion(v, choices));
 }

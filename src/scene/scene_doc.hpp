@@ -41,6 +41,8 @@ class SceneDoc {
   std::string get_string(const std::string& key, const std::string& fallback);
   std::string get_choice(const std::string& key, const std::string& fallback,
                          std::initializer_list<const char*> choices);
+  std::string get_choice(const std::string& key, const std::string& fallback,
+                         const std::vector<std::string>& choices);
   std::vector<double> get_doubles(const std::string& key, const std::vector<double>& fallback);
   std::vector<std::string> get_strings(const std::string& key, const std::vector<std::string>& fallback);
 

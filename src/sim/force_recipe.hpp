@@ -1,7 +1,7 @@
 #pragma once
 // The force recipe: what one force evaluation runs, in order, over the active
 // particles: bin + reorder into cell order, density and h, IAD matrices, the
-// EOS, per-particle force factors, the reach map, the force pass. It owns the
+// EOS, per-particle force factors, the force pairs' reach, the force pass. It owns the
 // scratch of those passes (cell list, density solver, a_new, rates, IAD,
 // factors). The active set is the seam: every particle under global steps, the
 // particles ending a step under individual ones (and, with MPI, the owned ones).
@@ -10,7 +10,10 @@
 #include <utility>
 
 #include "neighbors/candidate_stats.hpp"
+#include "neighbors/far_reach.hpp"
+#include "physics/conductivity_switch.hpp"
 #include "physics/force_scheme.hpp"
+#include "physics/viscosity_switch.hpp"
 #include "sim/phase_times.hpp"
 
 namespace ksph {
@@ -33,13 +36,16 @@ class ForceRecipe {
     cells_.mark_reordered();
   }
 
-  // Density and h, EOS, IAD, force factors and forces of the active particles
-  // (after bin()). Inactive particles are read as they are (predicted).
+  // Density and h, EOS, the viscosity switch, IAD, force factors and forces of
+  // the active particles (after bin()). Inactive particles are read as they
+  // are (predicted). elapsed(i): the time since i's last evaluation (0: none).
+  template <class Elapsed>
   void evaluate(Particles& ps, const Box<Dim>& box, const PhysicsOptions& opt, PhaseTimes& times,
-                const ActiveSet<Space>& active) {
+                const ActiveSet<Space>& active, const Elapsed& elapsed) {
     const std::size_t n = ps.size();
     allocate(ps);
     const bool all = active.count == static_cast<int>(n) && active.list.extent(0) == 0;
+    if (switch_needs_history(opt)) keep_divv_history(ps, active, divv_before_);
     {
       auto scope = times.time(Phase::Density);
       with_density_scheme(opt, [&](auto d) {
@@ -59,35 +65,44 @@ class ForceRecipe {
     }
     auto scope = times.time(Phase::Force);
     update_thermodynamics(ps, opt);
+    update_viscosity_switch(ps, opt, K::radius, active, elapsed, divv_before_);
+    update_conductivity_switch<K, Shapes::density>(ps, cells_, opt, active, elapsed, conductivity_);
     prepare_forces(ps, opt, factors_);
-    reach_.build(cells_, SupportRadius{ps.scalar(Scalar::SmoothingLength)});  // force pairs: either support
-    with_force_scheme(opt, [&](auto scheme) { force_pass<decltype(scheme)>(ps, opt, active); });
+    // The half shell runs every pair once, so every particle; a subset gathers,
+    // at about twice the cost per particle: beyond half the particles active
+    // the half shell over all is cheaper (the inactive results go unused).
+    // (A half shell over a subset's pairs measured slower still: every
+    // inactive particle walks its windows to find the active ones.)
+    const bool half_shell = Shapes::force == LoopShape::HalfShell && 2 * active.count > static_cast<int>(n);
+    const ActiveSet<Space> pass = half_shell ? ActiveSet<Space>::all(static_cast<int>(n)) : active;
+    // force pairs count within either support: each particle's search radius
+    force_reach(ps, pass);
+    with_force_scheme(opt, [&](auto scheme) { force_pass<decltype(scheme)>(ps, opt, pass, half_shell); });
+  }
+
+  // search_(i): the largest support that reaches particle i (its own included).
+  void force_reach(const Particles& ps, const ActiveSet<Space>& pass) {
+    const auto h = ps.scalar(Scalar::SmoothingLength);
+    if (search_.extent(0) < padded(ps.size()))
+      search_ = ScalarView<Space>("ksph::force::search", padded(ps.size()));
+    reach_.build(cells_, SupportRadius{h});
+    far_reach<Shapes::density>(cells_, ps.position(), h, K::radius, reach_, pass, search_);
   }
 
   template <class Scheme>
-  void force_pass(const Particles& ps, const PhysicsOptions& opt, const ActiveSet<Space>& active) {
+  void force_pass(const Particles& ps, const PhysicsOptions& opt, const ActiveSet<Space>& pass,
+                  bool half_shell) {
     using Eval = ForceEval<Dim, Space, K, typename Scheme::visc, Scheme::cond, Scheme::iad>;
-    const Eval ev{FluidViews<Dim, Space>::from(ps),
-                  factors_,
-                  iad_,
-                  reach_.lookup(),
-                  force_settings(opt),
-                  a_new_,
-                  rate_new_};
+    const Eval ev{
+        FluidViews<Dim, Space>::from(ps), factors_, iad_, search_, force_settings(opt), a_new_, rate_new_};
     if constexpr (Shapes::force == LoopShape::HalfShell) {
-      // The half shell runs every pair once, so every particle; a subset gathers,
-      // at about twice the cost per particle: beyond half the particles active
-      // the half shell over all is cheaper (the inactive results go unused).
-      // (A half shell over a subset's pairs measured slower still: every
-      // inactive particle walks its windows to find the active ones.)
-      const int n = static_cast<int>(ps.size());
-      if (2 * active.count > n)
-        for_each_neighbor<LoopShape::HalfShell>("ksph::forces", cells_, ps.position(), ev,
-                                                ActiveSet<Space>::all(n), &pair_scratch_);
+      if (half_shell)
+        for_each_neighbor<LoopShape::HalfShell>("ksph::forces", cells_, ps.position(), ev, pass,
+                                                &pair_scratch_);
       else
-        for_each_neighbor<LoopShape::Windows>("ksph::forces", cells_, ps.position(), ev, active);
+        for_each_neighbor<LoopShape::Windows>("ksph::forces", cells_, ps.position(), ev, pass);
     } else {
-      for_each_neighbor<Shapes::force>("ksph::forces", cells_, ps.position(), ev, active, &pair_scratch_);
+      for_each_neighbor<Shapes::force>("ksph::forces", cells_, ps.position(), ev, pass, &pair_scratch_);
     }
   }
 
@@ -111,6 +126,9 @@ class ForceRecipe {
     const std::size_t n = std::max<std::size_t>(1, ps.size());
     std::size_t b = factors_.bytes_per_particle() + sizeof(Real) * (Dim + (rate_new_.extent(0) ? 1 : 0));
     b += 2 * sizeof(int);                                                 // density state and active list
+    b += sizeof(Real);                                                    // force search radius
+    if (switch_needs_history(opt)) b += sizeof(Real);                     // div v before the pass
+    if (opt.conductivity_switch_active()) b += 2 * sizeof(Real);          // lap u, neighbours' alpha
     if (opt.smoothing == SmoothingMode::Adaptive) b += 2 * sizeof(Real);  // Newton bracket
     b += 2 * sizeof(int) + sizeof(double);  // cell index, permutation, reorder buffer
     b += (3 * sizeof(int) * static_cast<std::size_t>(cells_.cell_count()) + n - 1) / n;  // cell counts
@@ -135,23 +153,19 @@ class ForceRecipe {
     }
   };
   struct ForceReachOf {
-    ScalarView<Space> h;
-    CoordView<Dim, Space> x;
-    typename ReachMap<Dim, Space>::Lookup reach;
-    KOKKOS_INLINE_FUNCTION double operator()(int i) const {
-      double xi[Dim];
-      for (int d = 0; d < Dim; ++d) xi[d] = x(i, d);
-      return math::max(K::radius * static_cast<double>(h(i)), reach(xi));
-    }
+    ScalarView<Space> h, search;
+    KOKKOS_INLINE_FUNCTION double operator()(int i) const { return static_cast<double>(search(i)); }
     KOKKOS_INLINE_FUNCTION bool operator()(int i, int j, double r2) const {
       const double R = K::radius * static_cast<double>(math::max(h(i), h(j)));
       return r2 < R * R;
     }
   };
-  std::pair<CandidateStats, CandidateStats> candidate_stats(const Particles& ps) const {
+  // (the force's search radius of every particle, as a pass over all would have it)
+  std::pair<CandidateStats, CandidateStats> candidate_stats(const Particles& ps) {
     const auto h = ps.scalar(Scalar::SmoothingLength);
+    force_reach(ps, ActiveSet<Space>::all(static_cast<int>(ps.size())));
     const DensityReachOf dens{h};
-    const ForceReachOf force{h, ps.position(), reach_.lookup()};
+    const ForceReachOf force{h, search_};
     const int stride = ps.size() > 100000 ? 16 : 1;  // a sample is enough for a ratio
     return {ksph::candidate_stats(cells_, ps.position(), dens, dens, stride),
             ksph::candidate_stats(cells_, ps.position(), force, force, stride)};
@@ -177,6 +191,8 @@ class ForceRecipe {
   IadMatrices<Dim, Space> iad_;
   ForceFactors<Dim, Space> factors_;
   ReachMap<Dim, Space> reach_;
+  ScalarView<Space> search_, divv_before_;
+  ConductivityScratch<Space> conductivity_;
   PairScratch<Space> pair_scratch_;
   long density_iterations_ = 0, density_visits_ = 0, evaluations_ = 0;
 };

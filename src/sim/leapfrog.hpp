@@ -2,7 +2,7 @@
 // Kick-drift-kick leapfrog in predictor-corrector form, for global and
 // individual steps alike:
 //   drift (every particle, by the substep dt):
-//     x += (v + a dt/2) dt, v += a dt, thermal += rate dt, alpha += alpha_rate dt
+//     x += (v + a dt/2) dt, v += a dt, thermal += rate dt, alpha += alpha_rate dt (a switch with a rate)
 //   forces at the predicted state (the active particles)
 //   closing kick (the active particles, each by the step s it took):
 //     v += (a_new - a) s/2, thermal += (rate_new - rate) s/2
@@ -24,7 +24,7 @@ void drift(const ParticleSet<Dim, Space>& ps, const Box<Dim>& box, const Physics
   const auto f = FluidViews<Dim, Space>::from(ps);
   const DeviceBox<Dim> g(box);
   const bool thermal = ps.has(Scalar::ThermalRate), energy = ps.has(Scalar::InternalEnergy);
-  const bool alpha = opt.has_alpha_field();
+  const bool alpha = opt.has_alpha_rate();
   const double amin = opt.alpha_min, amax = opt.alpha_max;
   const bool predict_h = opt.smoothing == SmoothingMode::Adaptive && ps.has(Scalar::DivV);
   const bool predict_rho = predict_h && opt.individual_steps_active();

@@ -111,7 +111,7 @@ class Simulation {
       auto scope = times_.time(Phase::Integrate);
       drift(ps_, box_, opt_, dt);
     }
-    compute_forces();
+    compute_forces(dt);
     {
       auto scope = times_.time(Phase::Integrate);
       kick(ps_, forces_.a_new(), forces_.rate_new(), ActiveSet<Space>::all(static_cast<int>(ps_.size())),
@@ -138,7 +138,7 @@ class Simulation {
       auto scope = times_.time(Phase::Integrate);
       active = &timeline_.select_active(ps_, forces_.cells(), K::radius, next, opt_.step_limiter);
     }
-    forces_.evaluate(ps_, box_, opt_, times_, *active);
+    forces_.evaluate(ps_, box_, opt_, times_, *active, timeline_.step_taken(ps_, next));
     {
       auto scope = times_.time(Phase::Integrate);
       kick(ps_, forces_.a_new(), forces_.rate_new(), *active, timeline_.step_taken(ps_, next));
@@ -194,10 +194,11 @@ class Simulation {
     if (ps_.has(Scalar::ThermalRate)) Kokkos::deep_copy(ps_.scalar(Scalar::ThermalRate), forces_.rate_new());
   }
 
-  // Forces on every particle at the current state.
-  void compute_forces() {
+  // Forces on every particle at the current state, `since` after the last evaluation (0: the first).
+  void compute_forces(double since = 0.0) {
     forces_.bin(ps_, box_, times_);
-    forces_.evaluate(ps_, box_, opt_, times_, ActiveSet<Space>::all(static_cast<int>(ps_.size())));
+    forces_.evaluate(ps_, box_, opt_, times_, ActiveSet<Space>::all(static_cast<int>(ps_.size())),
+                     SameStep{since});
   }
 
   // Slabs of the last half-shell force pass (0: it ran gather-style).
@@ -221,7 +222,7 @@ class Simulation {
     return forces_.scratch_bytes_per_particle(ps_, opt_) +
            (individual_steps() ? timeline_.bytes_per_particle() : 0);
   }
-  std::pair<CandidateStats, CandidateStats> candidate_stats() const { return forces_.candidate_stats(ps_); }
+  std::pair<CandidateStats, CandidateStats> candidate_stats() { return forces_.candidate_stats(ps_); }
 
  private:
   void check_dt(double dt) const {
