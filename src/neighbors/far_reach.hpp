@@ -9,7 +9,9 @@
 // candidates per force neighbour against 3.5 for the density. One cheap
 // gather over the reach map's windows finds the radius per particle (a max of
 // R_j over the j with r < R_j, no pair arithmetic; about a tenth of a force
-// pair per candidate), and the force pass then sweeps just that sphere.
+// pair per candidate), and the force pass then sweeps just that sphere. (A
+// scalar walk that skips the chunks of slots that cannot raise the maximum
+// read far fewer slots but measured slower than this vector sweep.)
 #include "neighbors/neighbor_loop.hpp"
 #include "neighbors/reach.hpp"
 
@@ -58,6 +60,7 @@ void far_reach(const CellList<Dim, Space>& cells, const CoordView<Dim, Space>& x
                double scale, const ReachMap<Dim, Space>& reach, const ActiveSet<Space>& active,
                const ScalarView<Space>& out) {
   const FarReachEval<Dim, Space> ev{x, h, static_cast<Real>(scale), reach.lookup(), out};
+  static_assert(Shape == LoopShape::TeamWindows || is_host_space<Space>, "a CPU shape on a host space");
   for_each_neighbor<Shape>("ksph::far_reach", cells, x, ev, active);
 }
 

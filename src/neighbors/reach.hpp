@@ -13,11 +13,15 @@
 // (a ball). Beyond that (h varying by more than ~kBallCells), cells are grouped
 // by L(C) = ceil(M(C) / width) into powers of two and each group's M is
 // dilated by its bound with separable running maxima (a cube, coarser but
-// O(cells * max L) work). No atomics either way.
+// O(cells * max L) work). No atomics either way. Given an active set, the
+// ball is pulled only into the cells that hold an active particle (the only
+// places a pass over that set looks up).
+
 #include <utility>
 #include <vector>
 
 #include "neighbors/cell_list.hpp"
+#include "neighbors/pair_contract.hpp"
 
 namespace ksph {
 
@@ -31,19 +35,22 @@ class ReachMap {
     CellGrid<Dim> g;
     int nc[Dim];
     Values reach;
-    KOKKOS_INLINE_FUNCTION double operator()(const double (&x)[Dim]) const {
+    KOKKOS_INLINE_FUNCTION int cell(const double (&x)[Dim]) const {
       int idx = 0;
       for (int d = Dim - 1; d >= 0; --d) {
         const int c = d == 0 ? g.coord(x[0], 0) / g.x_split : g.coord(x[d], d);
         idx = idx * nc[d] + c;
       }
-      return reach(idx);
+      return idx;
     }
+    KOKKOS_INLINE_FUNCTION double operator()(const double (&x)[Dim]) const { return reach(cell(x)); }
   };
 
-  // radius(i): the reach of particle i (a device functor). The cell list must be reordered.
+  // radius(i): the reach of particle i (a device functor). The cell list must
+  // be reordered. only: the particles (at x) that will look up (null: every one).
   template <class Radius>
-  void build(const CellList<Dim, Space>& cells, const Radius& radius) {
+  void build(const CellList<Dim, Space>& cells, const Radius& radius, const CoordView<Dim, Space>& x = {},
+             const ActiveSet<Space>* only = nullptr) {
     const CellGrid<Dim> g = cells.grid();
     int nc[Dim];
     int total = 1;
@@ -59,9 +66,28 @@ class ReachMap {
       b_ = Values("ksph::reach::b", total);
       reach_ = Values("ksph::reach::reach", total);
     }
+    if (static_cast<int>(wanted_.extent(0)) < total) wanted_ = IndexView<Space>("ksph::reach::wanted", total);
     lookup_.g = g;
     for (int d = 0; d < Dim; ++d) lookup_.nc[d] = nc[d];
     lookup_.reach = reach_;
+    // the cells a lookup will come from
+    const auto wanted = wanted_;
+    const bool all = only == nullptr;
+    Kokkos::parallel_for(
+        "ksph::reach::wanted_zero", Kokkos::RangePolicy<Space>(0, total),
+        KOKKOS_LAMBDA(int c) { wanted(c) = all; });
+    if (!all) {
+      const ActiveSet<Space> act = *only;
+      const auto lk = lookup_;
+      const auto xs = x;
+      Kokkos::parallel_for(
+          "ksph::reach::wanted", Kokkos::RangePolicy<Space>(0, act.count), KOKKOS_LAMBDA(int k) {
+            const int i = act(k);
+            double xi[Dim];
+            for (int d = 0; d < Dim; ++d) xi[d] = xs(i, d);
+            wanted(lk.cell(xi)) = 1;  // every writer writes 1: no race on the value
+          });
+    }
     auto M = cell_max_, reach = reach_;
     const auto offsets = cells.offsets();
     const int xs = g.x_split;
@@ -80,7 +106,7 @@ class ReachMap {
         },
         Kokkos::Max<int>(max_level));
     if (max_level <= kBallCells) {
-      pull_ball(g, nc, max_level);
+      pull_ball(g, nc, max_level, wanted);
       return;
     }
     auto a = a_, b = b_;
@@ -126,7 +152,7 @@ class ReachMap {
 
   // reach(C) = max M(C') over the cells C' within L cells whose distance from C is below M(C').
   // (public for nvcc: no device lambda in a private member)
-  void pull_ball(const CellGrid<Dim>& g, const int (&nc_)[Dim], int L) {
+  void pull_ball(const CellGrid<Dim>& g, const int (&nc_)[Dim], int L, const IndexView<Space>& wanted) {
     int nc[Dim];
     double w[Dim];
     int count = 1;
@@ -139,6 +165,7 @@ class ReachMap {
     auto M = cell_max_, reach = reach_;
     Kokkos::parallel_for(
         "ksph::reach::ball", Kokkos::RangePolicy<Space>(0, total), KOKKOS_LAMBDA(int c) {
+          if (!wanted(c)) return;
           int cc[Dim];
           for (int d = 0, r = c; d < Dim; ++d) cc[d] = r % nc[d], r /= nc[d];
           double best = M(c);
@@ -171,6 +198,7 @@ class ReachMap {
 
  private:
   Values cell_max_, a_, b_, reach_;
+  IndexView<Space> wanted_;
   Lookup lookup_{};
 };
 
