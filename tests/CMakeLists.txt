@@ -84,3 +84,13 @@ if(TARGET shock_tube_ladder)
                                         $<TARGET_FILE:shock_tube_ladder>)
   set_tests_properties(verify.sod_ladder PROPERTIES LABELS "verify" TIMEOUT 1800 ENVIRONMENT "OMP_PROC_BIND=false")
 endif()
+
+# Your own initial conditions: round trips, SWIFT-style files, the bad-file corpus; 10^7 particles in verify.
+foreach(t test_every_scene_round_trips test_swift_style_ics test_bad_files)
+  add_test(NAME ics.${t} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_initial_files.py
+                                 $<TARGET_FILE:ksph> ${CMAKE_SOURCE_DIR}/inputs ${t})
+  set_tests_properties(ics.${t} PROPERTIES LABELS "fast" TIMEOUT 900 ENVIRONMENT "OMP_PROC_BIND=false")
+endforeach()
+add_test(NAME verify.ics_ten_million COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_initial_files.py
+                                           $<TARGET_FILE:ksph> ${CMAKE_SOURCE_DIR}/inputs test_ten_million_particles)
+set_tests_properties(verify.ics_ten_million PROPERTIES LABELS "verify" TIMEOUT 1800)

@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   run->add_option("--set", req.sets, "override a scene key, e.g. --set initial.n_left=800 (repeatable)");
   run->add_option("--out", req.out_dir, "output folder (default: the scene's output.dir)");
   run->add_option("--restart", req.restart, "continue from DIR/snapshot_NNNN.h5");
+  run->add_option("--write-initial", req.write_initial,
+                  "write the scene's initial conditions as a particle file (GADGET/SWIFT layout) and stop");
 
   auto* check = app.add_subcommand("check", "validate a scene file without running it");
   std::string check_path;

@@ -8,6 +8,7 @@
 
 #include "app/run_scene.hpp"
 #include "io/diagnostics_csv.hpp"
+#include "io/initial_file.hpp"
 #include "io/json_writer.hpp"
 #include "io/progress.hpp"
 #include "io/snapshot.hpp"
@@ -21,6 +22,18 @@ namespace ksph {
 // The run went bad (a particle's state is not physical): exit status 1.
 struct RunFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+// What a run starts from: a generator's initial conditions, or the particles
+// a loader kind read (ic then holds only the box).
+template <int Dim>
+struct StartState {
+  InitialConditions<Dim> ic;
+  ParticleSet<Dim> particles;
+  bool loaded = false;
+  UnitAttributes units;
+  const Box<Dim>& box() const { return ic.box; }
+  std::size_t size() const { return loaded ? particles.size() : ic.size(); }
 };
 
 // Peak resident memory of the process (Linux: ru_maxrss is in KiB).
@@ -110,21 +123,25 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, const 
 }
 
 template <int Dim, class K>
-int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, InitialConditions<Dim>& ic,
+int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, StartState<Dim>& start,
                    const RunRequest& req, const std::string& out) {
   namespace fs = std::filesystem;
   std::unique_ptr<Simulation<Dim, K>> sim;
   int next_snapshot = 0;
   std::vector<XdmfEntry> entries;
-  if (req.restart.empty()) {
-    sim = std::make_unique<Simulation<Dim, K>>(ic, scene.physics);
-    ic = InitialConditions<Dim>{ic.box};  // the particles live on the device now: free the host copy
+  const Box<Dim> box = start.box();
+  if (req.restart.empty() && start.loaded) {
+    sim = std::make_unique<Simulation<Dim, K>>(std::move(start.particles), box, scene.physics,
+                                               typename Simulation<Dim, K>::FromParticles{});
+  } else if (req.restart.empty()) {
+    sim = std::make_unique<Simulation<Dim, K>>(start.ic, scene.physics);
+    start.ic = InitialConditions<Dim>{box};  // the particles live on the device now: free the host copy
   } else {
     const int k = snapshot_index(req.restart);
     ParticleSet<Dim> ps(snapshot_time_and_count(req.restart).second, scene.physics.required_fields());
     SnapshotInfo info;
     read_snapshot(req.restart, ps, info);
-    sim = std::make_unique<Simulation<Dim, K>>(std::move(ps), ic.box, scene.physics, info.time, info.step,
+    sim = std::make_unique<Simulation<Dim, K>>(std::move(ps), box, scene.physics, info.time, info.step,
                                                info.last_dt);
     next_snapshot = k + 1;
     for (int j = 0; j <= k; ++j) {  // the series so far, as the folder holds it
@@ -146,7 +163,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
     const std::string name = snapshot_name(next_snapshot++);
     const std::string path = (fs::path(out_s) / name).string();
     write_snapshot(path, particles, s.box(), scene.physics,
-                   SnapshotInfo{time, steps, last_dt, doc.text(), scene.name, overrides});
+                   SnapshotInfo{time, steps, last_dt, doc.text(), scene.name, overrides, start.units});
     entries.push_back({name, time, particles.size()});
     write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
     return path;
@@ -258,6 +275,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
 
   // analysis against the exact or analytic solution
   HostState<Dim> st;
+  st.box = s.box();
   st.time = s.time();
   for (int d = 0; d < Dim; ++d) {
     st.x[d] = host_component(s.particles(), Vector::Position, d);
@@ -309,15 +327,34 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Ini
 template <int Dim>
 int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunRequest& req) {
   namespace fs = std::filesystem;
-  auto ic = kind.generator<Dim>()(doc, scene);
+  StartState<Dim> start;
+  if (const auto load = kind.loader<Dim>()) {
+    auto lp = load(doc, scene, req.restart);  // a restart: the box only, from the snapshot's header
+    start.ic.box = lp.box;
+    start.units = std::move(lp.units);
+    start.loaded = lp.loaded;
+    start.particles = std::move(lp.particles);
+  } else {
+    start.ic = kind.generator<Dim>()(doc, scene);
+  }
   doc.check_all_used();
   try {
     scene.physics.validate();
-    ic.box.validate();
+    start.ic.box.validate();
   } catch (const std::invalid_argument& e) {
     throw SceneError(doc.file() + ": " + e.what());
   }
-  if (ic.size() == 0) throw SceneError(doc.file() + ": the scene generates no particles");
+  if (req.restart.empty() && start.size() == 0)
+    throw SceneError(doc.file() + ": the scene generates no particles");
+  if (!req.write_initial.empty()) {  // the initial conditions as a particle file, and nothing else
+    write_initial_file<Dim>(
+        req.write_initial,
+        start.loaded ? initial_columns(start.particles) : initial_columns(start.ic, scene.physics),
+        start.box(), start.units);
+    std::fprintf(stderr, "ksph: wrote the initial conditions of %s (%zu particles) to %s\n",
+                 scene.name.c_str(), start.size(), req.write_initial.c_str());
+    return 0;
+  }
   std::string out = req.out_dir.empty() ? scene.out_dir : req.out_dir;
   if (!req.restart.empty() && req.out_dir.empty()) out = fs::path(req.restart).parent_path().string();
   if (out.empty()) out = ".";
@@ -329,7 +366,7 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
     std::printf(
         "%s: ok: %s, kind %s, %dD, %zu particles, %zu bytes/particle, t_end "
         "%g, %zu snapshots -> %s\n  time steps: %s\n  terms: %s\n",
-        doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, ic.size(), bytes, scene.t_end,
+        doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, start.size(), bytes, scene.t_end,
         scene.output_times.size() + 1, out.c_str(),
         scene.physics.individual_steps_active()
             ? (scene.physics.step_limiter ? "individual (power-of-two bins, limiter on)"
@@ -345,7 +382,7 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
                      (ec ? " (" + ec.message() + ")" : ""));
   return with_kernel<Dim>(scene.physics.kernel, [&](auto tag) {
     using K = typename decltype(tag)::type;
-    return run_simulation<Dim, K>(doc, scene, kind, ic, req, out);
+    return run_simulation<Dim, K>(doc, scene, kind, start, req, out);
   });
 }
 

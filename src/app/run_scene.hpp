@@ -23,6 +23,7 @@ struct RunRequest {
   std::vector<std::string> sets;
   std::string out_dir;
   std::string restart;
+  std::string write_initial;  // write the initial conditions to this file and stop
   bool check_only = false;
 };
 

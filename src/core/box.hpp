@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ksph {
 
@@ -33,6 +34,14 @@ struct Box {
     }
   }
 };
+
+// The boundary of each axis by its scene name.
+template <int Dim>
+std::vector<std::string> box_boundary(const Box<Dim>& b) {
+  std::vector<std::string> out;
+  for (int d = 0; d < Dim; ++d) out.push_back(b.periodic[d] ? "periodic" : (b.wall[d] ? "wall" : "open"));
+  return out;
+}
 
 // The box as kernels capture it (plain arrays, trivially copyable).
 template <int Dim>

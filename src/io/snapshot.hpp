@@ -16,6 +16,7 @@
 #include "core/box.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/output_file.hpp"
+#include "io/particle_file.hpp"
 #include "physics/eos.hpp"
 #include "sim/host_copy.hpp"
 
@@ -28,6 +29,7 @@ struct SnapshotInfo {
   std::string scene_text;
   std::string scene_name;
   std::string scene_overrides;  // the --set assignments, one per line
+  UnitAttributes units;         // the initial conditions' /Units, carried unchanged
 };
 
 struct SnapshotField {
@@ -70,7 +72,8 @@ void write_snapshot_file(const std::string& path, const std::string& tmp, const 
       std::vector<double> boxsize(3, 1.0), lower(3, 0.0);
       for (int d = 0; d < Dim; ++d) boxsize[d] = box.extent[d], lower[d] = box.lo[d];
       std::vector<std::uint32_t> count(6, 0), high(6, 0);
-      count[0] = static_cast<std::uint32_t>(n);
+      count[0] = static_cast<std::uint32_t>(n & 0xffffffffu);
+      high[0] = static_cast<std::uint32_t>(static_cast<std::uint64_t>(n) >> 32);
       h5::write_attribute<double>(g, "Time", info.time);
       h5::write_attribute<double>(g, "Redshift", 0.0);
       h5::write_attribute<double>(g, "BoxSize", boxsize);
@@ -85,13 +88,16 @@ void write_snapshot_file(const std::string& path, const std::string& tmp, const 
       h5::write_attribute<double>(g, "OmegaLambda", 0.0);
       h5::write_attribute<double>(g, "HubbleParam", 1.0);
       h5::write_attribute<int>(g, "Flag_DoublePrecision", 1);
+      h5::write_attribute<int>(g, "Flag_Entropy_ICs", 0);  // InternalEnergy holds u (what SWIFT reads)
       h5::write_attribute<std::int64_t>(g, "Step", info.step);
       h5::write_attribute<double>(g, "LastTimeStep", info.last_dt);
       h5::write_string_attribute(g, "Scene", info.scene_text);
       h5::write_string_attribute(g, "SceneName", info.scene_name);
       h5::write_string_attribute(g, "SceneOverrides", info.scene_overrides);
+      h5::write_string_attribute(g, "BoxBoundary", join_boundary(box_boundary(box)));
       h5::write_string_attribute(g, "Code", "ksph");
     }
+    write_units(file.id(), info.units);
     injected_fault(fault_kind, path);  // tests: fail with the header written, the data not
     h5::Handle part(H5Gcreate2(file.id(), "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                     "create /PartType0");

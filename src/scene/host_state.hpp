@@ -6,10 +6,13 @@
 #include <utility>
 #include <vector>
 
+#include "core/box.hpp"
+
 namespace ksph {
 
 template <int Dim>
 struct HostState {
+  Box<Dim> box;
   double time = 0;
   std::array<std::vector<double>, Dim> x, v;
   std::vector<double> m, rho, P, u, h;

@@ -8,6 +8,7 @@
 #include "scene/generators/blasts.hpp"
 #include "scene/generators/gresho.hpp"
 #include "scene/generators/kelvin_helmholtz.hpp"
+#include "scene/generators/particles_file.hpp"
 #include "scene/generators/shock_tube_scene.hpp"
 #include "scene/generators/uniform_scenes.hpp"
 
@@ -17,6 +18,10 @@ template <int Dim>
 using Generator = InitialConditions<Dim> (*)(SceneDoc&, const Scene&);
 template <int Dim>
 using Analysis = AnalysisResult (*)(SceneDoc&, const Scene&, const HostState<Dim>&);
+// A kind that reads its particles rather than generating them (the box only, from
+// the named file's header, on a restart).
+template <int Dim>
+using Loader = LoadedParticles<Dim> (*)(SceneDoc&, const Scene&, const std::string&);
 
 struct SceneKind {
   const char* name;
@@ -31,7 +36,19 @@ struct SceneKind {
   // (a hot blast in cold gas, a hot plateau in cold infall), so most particles
   // may take steps many times the shortest one.
   bool individual_steps = false;
+  Loader<1> load1 = nullptr;
+  Loader<2> load2 = nullptr;
+  Loader<3> load3 = nullptr;
 
+  template <int Dim>
+  Loader<Dim> loader() const {
+    if constexpr (Dim == 1)
+      return load1;
+    else if constexpr (Dim == 2)
+      return load2;
+    else
+      return load3;
+  }
   template <int Dim>
   Generator<Dim> generator() const {
     if constexpr (Dim == 1)
@@ -71,6 +88,8 @@ inline const std::vector<SceneKind>& scene_kinds() {
        KSPH_GEN(generate_equilibrium_gas), KSPH_NO_ANALYSIS},
       {"square_test", "2D dense square in pressure equilibrium (must stay square)",
        KSPH_GEN(generate_square_test), KSPH_NO_ANALYSIS},
+      {"particles_file", "your own initial conditions: an HDF5 file in the GADGET/SWIFT layout", nullptr,
+       nullptr, nullptr, KSPH_GEN(analyze_particles_file), false, KSPH_GEN(load_particles_file)},
   };
   return kinds;
 }

@@ -35,6 +35,17 @@ class Simulation {
     accept_new_rates();
   }
 
+  // Starts from particles read elsewhere (a particle file): the attributes of
+  // initial conditions (x, v, m, h, the thermal variable, ids) are set.
+  struct FromParticles {};
+  Simulation(Particles ps, const Box<Dim>& box, const PhysicsOptions& opt, FromParticles)
+      : box_(box), opt_(opt), ps_(std::move(ps)) {
+    opt_.validate();
+    box_.validate();
+    compute_forces();
+    accept_new_rates();
+  }
+
   // Continues from a saved state: `ps` holds every attribute of the physics as
   // it was at the end of step `steps` (a snapshot, synchronised), so nothing is
   // recomputed and the run continues bitwise as if it had never stopped.

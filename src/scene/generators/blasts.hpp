@@ -50,7 +50,7 @@ InitialConditions<Dim> generate_sedov(SceneDoc& doc, const Scene& scene) {
   return ic;
 }
 
-// Shock radius (the radius of the density peak) against R_s(t), and the density
+// Shock radius (the radius of the density peak, from the box centre) against R_s(t), and the density
 // against the Sedov-Taylor solution: L1 over 64 radial bins out to 1.25 R_s of
 // the bins' mean density against the exact density at the bin centre.
 template <int Dim>
@@ -61,7 +61,10 @@ AnalysisResult analyze_sedov(SceneDoc& doc, const Scene& scene, const HostState<
   std::vector<double> r(st.rho.size());
   for (std::size_t i = 0; i < st.rho.size(); ++i) {
     double r2 = 0;
-    for (int d = 0; d < Dim; ++d) r2 += st.x[d][i] * st.x[d][i];
+    for (int d = 0; d < Dim; ++d) {  // from the box centre (the origin of the built-in scene)
+      const double dx = st.x[d][i] - (st.box.lo[d] + 0.5 * st.box.extent[d]);
+      r2 += dx * dx;
+    }
     r[i] = std::sqrt(r2);
     if (st.rho[i] > st.rho[peak]) peak = i;
   }
