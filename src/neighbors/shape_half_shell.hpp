@@ -79,6 +79,7 @@ inline void window_sums_sym(const Eval& ev, const typename Eval::I& iv,
     const bool live = j < e;
     const bool m = live & (r2 < R2);
     Real jv[C::NJ1];
+    KSPH_UNROLL_J
     for (int k = 0; k < NJ; ++k) jv[k] = lp[k][j];
     Real cs[NS], cm[C::NM1], cj[NS], cmj[C::NM1];
     ev.pair_sym(ivl, jv, dx, r2, mirror, cs, cm, cj, cmj);

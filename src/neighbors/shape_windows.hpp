@@ -17,6 +17,15 @@
 #else
 #define KSPH_SIMD_REDUCE
 #endif
+// The loop loading a candidate's j values must unroll completely, or the vector
+// loop holds an inner loop and g++ does not vectorise it at all: g++ peels at
+// most 16 iterations by itself, and 2D IAD with conductivity loads 18 values
+// (that pass ran scalar, at about half the speed, until this was found).
+#if defined(__GNUC__) && !defined(__NVCC__) && !defined(__CUDA_ARCH__)
+#define KSPH_UNROLL_J _Pragma("GCC unroll 32")
+#else
+#define KSPH_UNROLL_J
+#endif
 
 namespace ksph {
 namespace detail {
@@ -70,6 +79,7 @@ inline void window_sums(const Eval& ev, const typename Eval::I& iv,
     }
     const bool m = (j < e) & (r2 < R2);
     Real jv[C::NJ1];
+    KSPH_UNROLL_J
     for (int k = 0; k < NJ; ++k) jv[k] = lp[k][j];
     Real cs[NS], cm[C::NM1];
     ev.pair(ivl, jv, dx, r2, mirror, cs, cm);
@@ -117,6 +127,7 @@ inline void list_sums(const Eval& ev, const typename Eval::I& iv, const Real* co
     }
     const bool m = t < n;
     Real jv[C::NJ1];
+    KSPH_UNROLL_J
     for (int k = 0; k < NJ; ++k) jv[k] = lp[k][j];
     Real cs[NS], cm[C::NM1];
     ev.pair(ivl, jv, dx, r2, static_cast<int>(mirrors[t]), cs, cm);
