@@ -36,6 +36,10 @@ SEED_1D = ["physics.formulation=entropy", "physics.kernel=cubic", "physics.smoot
            "physics.viscosity.form=classic", "physics.viscosity.alpha=1", "physics.viscosity.beta=2"]
 
 
+CONST_COND = ["physics.conductivity.enabled=true", "physics.conductivity.switch=none"]
+SPHENIX_COND = ["physics.conductivity.enabled=true", "physics.conductivity.switch=sphenix"]
+
+
 def seed_1d(h):
     return SEED_1D + [f"physics.h={h}"]
 
@@ -50,15 +54,18 @@ PROBLEMS = {
     "sod": dict(scene="sod_1d.toml", threads=1, key="initial.n_left", dim=1,
                 res=[200, 400, 800, 1600, 3200], quick=[200, 400, 800],
                 error=lambda s, d: s["errors"]["L1_rho"], label="L1 of rho over 0.1 < x < 0.9",
-                methods={"default": [], "seed (fixed h, entropy, classic viscosity)":
+                methods={"default (no conductivity in shock tubes)": [],
+                         "seed (fixed h, entropy, classic viscosity)":
                          lambda n: seed_1d(1.2 * sod_right_dx(n, 0.5, 0.5)),
-                         "no conductivity": ["physics.conductivity.enabled=false"],
+                         "constant conductivity": CONST_COND,
+                         "SPHENIX conductivity switch": SPHENIX_COND,
                          "no switch (alpha = 1)": ["physics.viscosity.switch=none"],
                          "quintic": ["physics.kernel=quintic"]}),
     "swift_sod": dict(scene="sod_1d_swift.toml", threads=1, key="initial.n_left", dim=1,
                       res=[200, 400, 800, 1600, 3200, 6400, 12800], quick=[200, 800],
                       error=lambda s, d: s["errors"]["L1_rho"], label="L1 of rho over 0.6 < x < 1.4",
-                      methods={"default": [], "no conductivity": ["physics.conductivity.enabled=false"],
+                      methods={"default (no conductivity in shock tubes)": [], "constant conductivity": CONST_COND,
+                               "SPHENIX conductivity switch": SPHENIX_COND,
                                "quintic": ["physics.kernel=quintic"]}),
     "gresho": dict(scene="gresho_vortex_2d.toml", threads=2, key="initial.n", dim=2,
                    res=[32, 64, 128], quick=[32, 64],
@@ -69,18 +76,24 @@ PROBLEMS = {
                      res=[16, 24, 32, 48], quick=[16, 24],
                      error=lambda s, d: s["errors"]["L1_rho_binned"],
                      label="L1 of rho against Sedov-Taylor (64 radial bins to 1.25 R), t = 0.1",
-                     methods={"default": [], "global steps": ["physics.time_steps=global"],
+                     methods={"default (cubic, eta 1.1272, SPHENIX conductivity switch)": [],
+                              "old default (Wendland C4, eta 1.5, constant conductivity)":
+                              ["physics.kernel=wendland_c4", "physics.eta=1.5", "physics.conductivity.switch=none"],
+                              "global steps": ["physics.time_steps=global"],
                               "no conductivity": ["physics.conductivity.enabled=false"],
-                              "IAD": ["physics.gradient=iad"]}),
+                              "Cullen-Dehnen viscosity switch": ["physics.viscosity.switch=cullen_dehnen"]}),
     "noh_2d": dict(scene="noh_2d.toml", threads=2, key="initial.n", dim=2,
                    res=[16, 32, 64], quick=[16, 32],
                    error=lambda s, d: s["errors"]["L1_rho"] / 16.0, label="L1 of rho / 16 (exact plateau)",
-                   methods={"default (IAD)": [], "kernel gradient": ["physics.gradient=kernel"],
-                            "no conductivity": ["physics.conductivity.enabled=false"]}),
+                   methods={"default (IAD, constant conductivity)": [], "kernel gradient": ["physics.gradient=kernel"],
+                            "no conductivity": ["physics.conductivity.enabled=false"],
+                            "SPHENIX conductivity switch": ["physics.conductivity.switch=sphenix"]}),
     "kelvin_helmholtz": dict(scene="kelvin_helmholtz_2d.toml", threads=2, key="initial.n", dim=2,
                              res=[32, 64, 128], quick=[32, 64], ref=256,
-                             error=None, label="|M(t) - M_ref(t)| mean over t <= 1.5 (ref: 256^2, IAD)",
-                             methods={"default (IAD)": [], "kernel gradient": ["physics.gradient=kernel"]}),
+                             error=None, label="|M(t) - M_ref(t)| mean over t <= 1.5 (ref: 256^2, default method)",
+                             methods={"default (IAD, SPHENIX conductivity switch)": [],
+                                      "constant conductivity": ["physics.conductivity.switch=none"],
+                                      "kernel gradient": ["physics.gradient=kernel"]}),
 }
 
 

@@ -27,19 +27,29 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/ksph-sedov-swift.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 export OMP_PROC_BIND=false
 threads=2
-wall() { local t0 t1; t0=$(date +%s.%N); "$@"; t1=$(date +%s.%N); echo "$t1 - $t0" | bc -l; }
+# wall LOG CMD...: runs CMD with its stdout and stderr in LOG, prints its wall seconds
+wall() {
+  local log=$1 t0 t1
+  shift
+  t0=$(date +%s.%N)
+  "$@" >"$log" 2>&1 || return 1
+  t1=$(date +%s.%N)
+  echo "$t1 - $t0" | bc -l
+}
 
-echo "code,method,n,particles,wall_seconds,L1_rho_binned,peak_density,shock_radius,shock_radius_exact" >"$out"
+echo "code,method,n,particles,wall_seconds,L1_rho_binned,peak_density,shock_radius,shock_radius_exact,candidates_density,candidates_force" >"$out"
 for n in $ksph_sizes; do
   d="$work/ksph$n"
-  w=$(wall "$bin/ksph" run "$root/inputs/sedov_blast_3d.toml" --set initial.n="$n" --set time.end=0.1 \
-    --set time.snapshots=1 --out "$d" --kokkos-threads=$threads 2>"$work/log" >/dev/null) ||
+  w=$(wall "$work/log" "$bin/ksph" run "$root/inputs/sedov_blast_3d.toml" --set initial.n="$n" --set time.end=0.1 \
+    --set time.snapshots=1 --out "$d" --kokkos-threads=$threads) ||
     { cat "$work/log" >&2; exit 1; }
   $py - "$d/summary.json" "$n" "$w" >>"$out" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); e = s["errors"]
+c = s["candidates_per_neighbour"]
 print(f"ksph,default,{sys.argv[2]},{s['particles']},{float(sys.argv[3]):.2f},{e['L1_rho_binned']:.5f},"
-      f"{e['peak_density']:.4f},{e['shock_radius']:.5f},{e['shock_radius_exact']:.5f}")
+      f"{e['peak_density']:.4f},{e['shock_radius']:.5f},{e['shock_radius_exact']:.5f},"
+      f"{c['density']:.2f},{c['force']:.2f}")
 PY
   tail -n 1 "$out" >&2
 done
@@ -107,7 +117,7 @@ InitialConditions:
   file_name: ./sedov.hdf5
   periodic:  1
 YML
-    w=$(cd "$d" && wall "$SWIFT_SPHENIX" --hydro --limiter --threads=$threads sedov.yml >"$d/log" 2>&1) ||
+    w=$(cd "$d" && wall "$d/log" "$SWIFT_SPHENIX" --hydro --limiter --threads=$threads sedov.yml) ||
       { tail -n 30 "$d/log" >&2; exit 1; }
     snap=$(ls "$d"/sedov_*.hdf5 | sort | tail -n 1)
     "$bin/perf/score_sedov" "$snap" >"$d/score.json"
@@ -115,7 +125,7 @@ YML
 import json, sys
 e = json.load(open(sys.argv[1]))
 print(f"swift,sphenix,{sys.argv[2]},{e['particles']},{float(sys.argv[3]):.2f},{e['L1_rho_binned']:.5f},"
-      f"{e['peak_density']:.4f},{e['shock_radius']:.5f},{e['shock_radius_exact']:.5f}")
+      f"{e['peak_density']:.4f},{e['shock_radius']:.5f},{e['shock_radius_exact']:.5f},,")
 PY
     tail -n 1 "$out" >&2
   done

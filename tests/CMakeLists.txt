@@ -94,3 +94,8 @@ endforeach()
 add_test(NAME verify.ics_ten_million COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_initial_files.py
                                            $<TARGET_FILE:ksph> ${CMAKE_SOURCE_DIR}/inputs test_ten_million_particles)
 set_tests_properties(verify.ics_ten_million PROPERTIES LABELS "verify" TIMEOUT 1800)
+
+# What each switch does (Cullen-Dehnen against Morris-Monaghan, the SPHENIX conductivity) on Sod.
+add_test(NAME switches.what_each_switch_does COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_switches.py
+                                                   $<TARGET_FILE:ksph> ${CMAKE_SOURCE_DIR}/inputs)
+set_tests_properties(switches.what_each_switch_does PROPERTIES LABELS "fast" TIMEOUT 600 ENVIRONMENT "OMP_PROC_BIND=false")

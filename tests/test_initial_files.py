@@ -87,6 +87,11 @@ def test_every_scene_round_trips(tmp):
             scene = tomllib.load(fh)
         check = ksph("check", os.path.join(INPUTS, f), *args, cwd=tmp)
         mode = "individual" if "time steps: individual" in check.stdout else "global"
+        # the kind's own method (physics/presets.hpp, kind_method), made explicit the same way
+        method = [ln.split("method: ", 1)[1].split(" (", 1)[0] for ln in check.stdout.splitlines()
+                  if ln.startswith("  method: ")]
+        method_sets = sum((["--set", kv.replace(" = ", "=", 1).replace('"', "")]
+                           for kv in (method[0].split(", ") if method else [])), [])
         physics = dict(scene.get("physics", {}))
         physics["time_steps"] = mode  # the kind's default, made explicit
         own = {"scene": {"kind": "particles_file", "dimension": scene["scene"]["dimension"],
@@ -97,7 +102,7 @@ def test_every_scene_round_trips(tmp):
         path = os.path.join(tmp, "from_" + f)
         open(path, "w").write(toml_text(own))
         runs = {}
-        for name, scene_file, extra in [("built-in", os.path.join(INPUTS, f), args), ("file", path, [])]:
+        for name, scene_file, extra in [("built-in", os.path.join(INPUTS, f), args), ("file", path, method_sets)]:
             out = os.path.join(tmp, f"{name}_{f}")
             more = sum((["--set", s] for s in other_sets), []) + ["--set", "time.snapshots=1"]
             r = ksph("run", scene_file, *extra, *more, "--out", out, cwd=tmp)
@@ -117,7 +122,7 @@ SCENES = {
 [physics]\ntime_steps = "individual"\n[analysis]\nsolution = "sedov_blast"\n
 [time]\nend = 0.1\nsnapshots = 1\n""",
     "kh": """[scene]\nkind = "particles_file"\ndimension = 2\n[initial]\nfile = "kh.hdf5"\n
-[physics]\ngamma = 1.6666666666666667\n[physics.viscosity]\nbalsara = true\n
+[physics]\ngamma = 1.6666666666666667\n[physics.viscosity]\nbalsara = true\n[physics.conductivity]\nswitch = "sphenix"\n
 [time]\nend = 1.0\nsnapshots = 10\n""",
 }
 

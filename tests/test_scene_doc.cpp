@@ -145,38 +145,66 @@ TEST(SceneValidation, KeysOfInactivePhysicsAreRejected) {
 namespace ksph {
 namespace {
 
-// A scene that sets no physics key runs default_method: the scene reader takes
-// every default from there (one source), so the CLI and the tests cannot drift.
-TEST(SceneDefaults, UnsetKeysAreTheDefaultMethod) {
-  for (int dim = 1; dim <= 3; ++dim) {
-    SCOPED_TRACE(dim);
-    SceneDoc doc = SceneDoc::from_string(
-        "[scene]\nkind = \"shock_tube\"\ndimension = " + std::to_string(dim) + "\n[time]\nend = 0.1\n",
-        "defaults.toml");
-    const PhysicsOptions o = read_physics(doc, dim);
-    const PhysicsOptions d = default_method(5.0 / 3.0, dim);
-    EXPECT_EQ(o.kernel, d.kernel);
-    EXPECT_EQ(o.smoothing, d.smoothing);
-    EXPECT_EQ(o.eta, d.eta);
-    EXPECT_EQ(o.h_tolerance, d.h_tolerance);
-    EXPECT_EQ(o.h_max_iterations, d.h_max_iterations);
-    EXPECT_EQ(o.formulation, d.formulation);
-    EXPECT_EQ(o.gamma, d.gamma);
-    EXPECT_EQ(o.viscosity, d.viscosity);
-    EXPECT_EQ(o.alpha, d.alpha);
-    EXPECT_EQ(o.beta, d.beta);
-    EXPECT_EQ(o.viscosity_switch, d.viscosity_switch);
-    EXPECT_EQ(o.alpha_min, d.alpha_min);
-    EXPECT_EQ(o.alpha_max, d.alpha_max);
-    EXPECT_EQ(o.switch_decay, d.switch_decay);
-    EXPECT_EQ(o.balsara, d.balsara);
-    EXPECT_EQ(o.conductivity, d.conductivity);
-    EXPECT_EQ(o.alpha_u, d.alpha_u);
-    EXPECT_EQ(o.gradient, d.gradient);
-    EXPECT_EQ(o.cfl, d.cfl);
-    EXPECT_EQ(o.accel_factor, d.accel_factor);
-    EXPECT_EQ(o.fixed_dt, d.fixed_dt);
+// A scene that sets no physics key runs its kind's method (default_method and
+// the kind's own choices, physics/presets.hpp): the scene reader takes every
+// default from there (one source), so the CLI and the tests cannot drift.
+// A particle file that says which problem it holds runs that problem's method.
+TEST(SceneDefaults, ParticleFileTakesTheMethodOfItsSolution) {
+  for (const std::string solution : {"none", "shock_tube", "sedov_blast"}) {
+    SCOPED_TRACE(solution);
+    SceneDoc doc =
+        SceneDoc::from_string("[scene]\nkind = \"particles_file\"\ndimension = 3\n[analysis]\nsolution = \"" +
+                                  solution + "\"\n[time]\nend = 0.1\n",
+                              "file.toml");
+    const Scene s = read_scene(doc, "test");
+    EXPECT_EQ(s.method_kind, solution);
+    const PhysicsOptions d = kind_method(solution, 5.0 / 3.0, 3).options;
+    EXPECT_EQ(s.physics.kernel, d.kernel);
+    EXPECT_EQ(s.physics.eta, d.eta);
+    EXPECT_EQ(s.physics.conductivity, d.conductivity);
+    EXPECT_EQ(s.physics.conductivity_switch, d.conductivity_switch);
   }
+  EXPECT_NE(kind_method("sedov_blast", 5.0 / 3.0, 3).options.kernel,
+            kind_method("none", 5.0 / 3.0, 3).options.kernel);
+  EXPECT_NE(kind_method("shock_tube", 5.0 / 3.0, 3).options.conductivity,
+            kind_method("none", 5.0 / 3.0, 3).options.conductivity);
+}
+
+TEST(SceneDefaults, UnsetKeysAreTheDefaultMethod) {
+  for (const std::string kind : {"", "shock_tube", "kelvin_helmholtz", "sedov_blast"})
+    for (int dim = 1; dim <= 3; ++dim) {
+      SCOPED_TRACE(kind + " " + std::to_string(dim));
+      SceneDoc doc = SceneDoc::from_string(
+          "[scene]\nkind = \"shock_tube\"\ndimension = " + std::to_string(dim) + "\n[time]\nend = 0.1\n",
+          "defaults.toml");
+      const PhysicsOptions o = read_physics(doc, dim, false, kind);
+      const PhysicsOptions d = kind_method(kind, 5.0 / 3.0, dim).options;
+      if (kind.empty()) EXPECT_EQ(d.conductivity_switch, default_method(5.0 / 3.0, dim).conductivity_switch);
+      EXPECT_EQ(o.kernel, d.kernel);
+      EXPECT_EQ(o.smoothing, d.smoothing);
+      EXPECT_EQ(o.eta, d.eta);
+      EXPECT_EQ(o.h_tolerance, d.h_tolerance);
+      EXPECT_EQ(o.h_max_iterations, d.h_max_iterations);
+      EXPECT_EQ(o.formulation, d.formulation);
+      EXPECT_EQ(o.gamma, d.gamma);
+      EXPECT_EQ(o.viscosity, d.viscosity);
+      EXPECT_EQ(o.alpha, d.alpha);
+      EXPECT_EQ(o.beta, d.beta);
+      EXPECT_EQ(o.viscosity_switch, d.viscosity_switch);
+      EXPECT_EQ(o.alpha_min, d.alpha_min);
+      EXPECT_EQ(o.alpha_max, d.alpha_max);
+      EXPECT_EQ(o.switch_decay, d.switch_decay);
+      EXPECT_EQ(o.balsara, d.balsara);
+      EXPECT_EQ(o.conductivity, d.conductivity);
+      EXPECT_EQ(o.alpha_u, d.alpha_u);
+      EXPECT_EQ(o.conductivity_switch, d.conductivity_switch);
+      EXPECT_EQ(o.alpha_u_min, d.alpha_u_min);
+      EXPECT_EQ(o.beta_u, d.beta_u);
+      EXPECT_EQ(o.gradient, d.gradient);
+      EXPECT_EQ(o.cfl, d.cfl);
+      EXPECT_EQ(o.accel_factor, d.accel_factor);
+      EXPECT_EQ(o.fixed_dt, d.fixed_dt);
+    }
 }
 
 }  // namespace

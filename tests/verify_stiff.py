@@ -354,23 +354,23 @@ def kelvin_helmholtz_grows(tmp):
     bad = r.soundness(1e-4)
     m = dict(kh_growth.growth(r.out))
     m05, m15 = m.get(0.5, float("nan")), m.get(1.5, float("nan"))
-    if not (m15 >= 0.025 and m15 >= 2.5 * m05):
-        bad.append(f"M(1.5) {m15:.4f} not >= 0.025 and 2.5 x M(0.5) {m05:.4f}")
-    return verdict(bad, f"64^2 M(0.5) {m05:.4f}, M(1.5) {m15:.4f} (measured 0.0079, 0.0314)",
-                   "M(1.5) >= 0.025 and >= 2.5 M(0.5)")
+    if not (m15 >= 0.031 and m15 >= 2.5 * m05):
+        bad.append(f"M(1.5) {m15:.4f} not >= 0.031 and 2.5 x M(0.5) {m05:.4f}")
+    return verdict(bad, f"64^2 M(0.5) {m05:.4f}, M(1.5) {m15:.4f} (measured 0.0084, 0.0369)",
+                   "M(1.5) >= 0.031 and >= 2.5 M(0.5)")
 
 
 @case(quick=True)
 def sedov_3d_profile(tmp):
     r = Run(tmp, "sedov32", "sedov_blast_3d.toml", ["initial.n=32", "time.snapshots=1"])
-    bad = r.soundness(1.5e-3)  # measured 9.2e-4 (individual steps; 1.08e-3 with global ones)
+    bad = r.soundness(1.5e-3)  # measured 1.28e-3 (the blast method, individual steps; WC4 had 9.2e-4)
     e = r.errors.get("L1_rho_binned", float("nan"))
     rs, ex, h, off = shock_radius_within_h(r)
     bad += off
-    if not e <= 0.26:
-        bad.append(f"binned L1 rho {e:.3f} > 0.26")
-    return verdict(bad, f"32^3 binned L1 rho {e:.3f} (measured 0.218), R {rs:.4f} vs {ex:.4f}",
-                   "L1 <= 0.26, |R - R_exact| <= h, dE <= 1.5e-3")
+    if not e <= 0.20:
+        bad.append(f"binned L1 rho {e:.3f} > 0.20")
+    return verdict(bad, f"32^3 binned L1 rho {e:.3f} (measured 0.167), R {rs:.4f} vs {ex:.4f}",
+                   "L1 <= 0.20, |R - R_exact| <= h, dE <= 1.5e-3")
 
 
 @case(quick=True)

@@ -115,25 +115,29 @@ def kelvin_helmholtz_2d(tmp):
 def limiter_needed(tmp):
     # A blast of E = 1 into gas at P = 1e-5: ahead of the shock the steps are
     # ~1000x the hot centre's. Without the limiter the cold particles sleep
-    # through the shock: the shock lags and energy is lost.
+    # through the shock: the shock lags and energy is lost. With it the shock
+    # stands where global steps put it (the estimator's own resolution error,
+    # a few % at 24^3, is the global run's too).
     n = 24 if QUICK else 32
-    sets = [f"initial.n={n}", "time.snapshots=1", "physics.time_steps=individual"]
-    on = vs.Run(tmp, "limiter_on", "sedov_blast_3d.toml", sets)
-    off = vs.Run(tmp, "limiter_off", "sedov_blast_3d.toml", [*sets, "physics.time_step_limiter=false"])
+    sets = [f"initial.n={n}", "time.snapshots=1"]
+    ref = vs.Run(tmp, "limiter_global", "sedov_blast_3d.toml", [*sets, "physics.time_steps=global"])
+    on = vs.Run(tmp, "limiter_on", "sedov_blast_3d.toml", [*sets, "physics.time_steps=individual"])
+    off = vs.Run(tmp, "limiter_off", "sedov_blast_3d.toml",
+                 [*sets, "physics.time_steps=individual", "physics.time_step_limiter=false"])
 
     def radius_error(r):
-        e = r.errors
-        return abs(e.get("shock_radius", float("nan")) / e.get("shock_radius_exact", float("nan")) - 1)
+        return abs(r.errors.get("shock_radius", float("nan")) / ref.errors.get("shock_radius", float("nan")) - 1)
 
     bad = on.soundness(1.5e-3)
-    if not radius_error(on) <= 0.05:
-        bad.append(f"with the limiter the shock radius is off by {radius_error(on):.1%} (> 5 %)")
+    if not radius_error(on) <= 0.01:
+        bad.append(f"with the limiter the shock radius is off the global run's by {radius_error(on):.1%} (> 1 %)")
     off_fails = not off.soundness(1.5e-3) == [] or not radius_error(off) <= 0.05
     if not off_fails:
         bad.append("without the limiter the run passes too: the test cannot tell")
     return (not bad, f"{n}^3: with limiter dE {on.drift:.1e}, R off {radius_error(on):.1%}; "
-            f"without dE {off.drift:.1e}, R off {radius_error(off):.1%}",
-            "with: dE <= 1.5e-3, R within 5 %; without: fails either", "; ".join(bad))
+            f"without dE {off.drift:.1e}, R off {radius_error(off):.1%} (R against the global run's "
+            f"{ref.errors.get('shock_radius', float('nan')):.4f}, exact {ref.errors.get('shock_radius_exact', 0):.4f})",
+            "with: dE <= 1.5e-3, R within 1 % of global steps'; without: fails either", "; ".join(bad))
 
 
 def main():

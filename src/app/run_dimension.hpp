@@ -361,18 +361,25 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
   const std::size_t bytes = ParticleSet<Dim>(0, scene.physics.required_fields())
                                 .bytes_per_particle();  // what the run will allocate
   if (req.check_only) {
+    // the keys of the kind's own method that apply here (no conductivity keys without it)
+    const KindMethod km = kind_method(scene.method_kind, scene.physics.gamma, Dim);
+    std::string keys;
+    for (const auto& k : km.keys)
+      if (scene.physics.formulation == Formulation::Energy || k.rfind("physics.conductivity.", 0) != 0)
+        keys += (keys.empty() ? "" : ", ") + k;
+    const std::string why = keys.empty() ? "" : keys + " (" + km.why + ")";
     std::string terms;
     for (const auto& t : active_terms(scene.physics)) terms += (terms.empty() ? "" : ", ") + t;
     std::printf(
         "%s: ok: %s, kind %s, %dD, %zu particles, %zu bytes/particle, t_end "
-        "%g, %zu snapshots -> %s\n  time steps: %s\n  terms: %s\n",
+        "%g, %zu snapshots -> %s\n  time steps: %s\n  terms: %s\n%s",
         doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, start.size(), bytes, scene.t_end,
         scene.output_times.size() + 1, out.c_str(),
         scene.physics.individual_steps_active()
             ? (scene.physics.step_limiter ? "individual (power-of-two bins, limiter on)"
                                           : "individual (power-of-two bins, limiter OFF)")
             : "global",
-        terms.c_str());
+        terms.c_str(), why.empty() ? "" : ("  method: " + why + "\n").c_str());
     return 0;
   }
   std::error_code ec;

@@ -1,5 +1,8 @@
 #pragma once
 // Named method presets.
+#include <string>
+#include <vector>
+
 #include "physics/options.hpp"
 
 namespace ksph {
@@ -39,23 +42,63 @@ inline double default_eta(KernelType k, int dim) {
 // ksph's default, the one source of every default a scene file does not set
 // (scene/scene.hpp reads its keys with these values): adaptive h with grad-h
 // terms, density-energy formulation, signal-velocity viscosity with a Morris &
-// Monaghan switch, Price (2008) conductivity; Wendland C4 with eta = 1.5 in
-// 2D/3D. In 1D the cubic spline at eta = 1 is both cheaper and more accurate (a
-// B-spline with h equal to the spacing sums to exactly one on a lattice;
-// Wendland kernels overestimate the density at 1D neighbour numbers), and
-// CFL 0.6 costs 2 % in the Sod L1 for half the steps (0.3 elsewhere). In 2D
-// the gradients are IAD (Garcia-Senz et al. 2012): with kernel gradients the
-// McNally Kelvin-Helmholtz mode does not grow at 64^2, and IAD lowers the
-// Gresho, Sod and Noh errors too (perf/README.md, "Verification").
+// Monaghan switch, Price (2008) conductivity on u. Per dimension, chosen by the
+// error-against-run-time fronts (perf/README.md, "The default method"):
+//  1D: the cubic spline at eta = 1 (a B-spline with h equal to the spacing sums
+//      to exactly one on a lattice) and CFL 0.6 (2 % more Sod error for half
+//      the steps);
+//  2D: Wendland C4 at eta = 1.5 with IAD gradients (Garcia-Senz et al. 2012:
+//      the McNally Kelvin-Helmholtz mode grows; Gresho, Sod, Noh errors fall);
+//  3D: Wendland C4 at eta = 1.5 (a lattice at rest stays at rest: with the
+//      cubic spline at 50 neighbours its noise grows to 3e-7 c in 2e4 steps,
+//      and planar shocks on a lattice are 1.3x worse).
+// CFL 0.3 in 2D/3D. A scene kind may take another method where its problem
+// is better served (kind_method below).
 inline PhysicsOptions default_method(double gamma, int dim) {
   PhysicsOptions o;
   o.gamma = gamma;
   if (dim == 1) o.kernel = KernelType::Cubic;
-  // 1D: twice the step at 2 % more Sod error (the CFL sweep of tests/verify_stiff.py)
   if (dim == 1) o.cfl = 0.6;
   o.eta = default_eta(o.kernel, dim);
   if (dim == 2) o.gradient = Gradient::IAD;
   return o;
+}
+
+// The default method of a scene kind: default_method changed where the kind's
+// problem is better served, the scene keys that spell the change (what
+// `ksph check` prints), and why (empty: no change). Measured in
+// perf/README.md, "The default method".
+struct KindMethod {
+  PhysicsOptions options;
+  std::vector<std::string> keys;
+  std::string why;
+};
+inline KindMethod kind_method(const std::string& kind, double gamma, int dim) {
+  KindMethod m{default_method(gamma, dim), {}, ""};
+  if (kind == "shock_tube") {
+    m.options.conductivity = false;
+    m.keys = {"physics.conductivity.enabled = false"};
+    m.why =
+        "no conductivity in shock tubes: it smears the contact (Sod's L1 of rho 1.3-1.5x at equal wall "
+        "time); physics.conductivity.enabled = true removes the contact's pressure blip instead";
+  } else if (kind == "kelvin_helmholtz" && dim == 2) {
+    m.options.conductivity_switch = ConductivitySwitch::Sphenix;
+    m.keys = {"physics.conductivity.switch = \"sphenix\""};
+    m.why =
+        "the SPHENIX conductivity switch in shear layers: the mode grows faster at a given resolution "
+        "(64^2: M(1.5) 0.037 against 0.031; the converged growth is larger still, >= 0.13)";
+  } else if (kind == "sedov_blast" && dim == 3) {
+    m.options.kernel = KernelType::Cubic;
+    m.options.eta = 1.1272;
+    m.options.conductivity_switch = ConductivitySwitch::Sphenix;
+    m.keys = {"physics.kernel = \"cubic\"", "physics.eta = 1.1272",
+              "physics.conductivity.switch = \"sphenix\""};
+    m.why =
+        "the cubic spline at SWIFT's 48 neighbours with the SPHENIX conductivity switch in blasts: at "
+        "equal wall time 0.6-0.75x the Sedov error of Wendland C4 at 113 neighbours with constant "
+        "conductivity";
+  }
+  return m;
 }
 
 }  // namespace ksph

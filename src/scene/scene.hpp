@@ -15,6 +15,8 @@ namespace ksph {
 
 struct Scene {
   std::string name, kind, description;
+  std::string method_kind;  // whose default method the scene runs (kind_method): its kind's, or for
+                            // particles_file the kind its analysis.solution names
   int dim = 1;
   PhysicsOptions physics;
   double t_end = 0;
@@ -38,10 +40,12 @@ inline const char* viscosity_name(Viscosity v) {
   return v == Viscosity::None ? "none" : (v == Viscosity::Classic ? "classic" : "signal_velocity");
 }
 
-// Every default comes from default_method (physics/presets.hpp), but the choice
-// of individual steps, which the scene's kind makes (where they pay).
-inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_default = false) {
-  const PhysicsOptions def = default_method(5.0 / 3.0, dim);
+// Every default comes from kind_method (physics/presets.hpp: default_method and
+// the kind's own choices), but the choice of individual steps, which the
+// scene's kind makes (where they pay).
+inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_default = false,
+                                   const std::string& kind = "") {
+  const PhysicsOptions def = kind_method(kind, 5.0 / 3.0, dim).options;
   PhysicsOptions o = def;
   const std::string form = doc.get_choice("physics.formulation", formulation_name(def.formulation),
                                           {"energy", "entropy", "isothermal"});
@@ -63,7 +67,8 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_de
     o.h_fixed = doc.get_double_in("physics.h", 0.0, 0.0, 1e300);
   } else {
     o.smoothing = SmoothingMode::Adaptive;
-    o.eta = doc.get_double_in("physics.eta", default_eta(o.kernel, dim), 0.0, 1e300);
+    o.eta = doc.get_double_in("physics.eta", o.kernel == def.kernel ? def.eta : default_eta(o.kernel, dim),
+                              0.0, 1e300);
     o.h_tolerance = doc.get_double_in("physics.h_tolerance", def.h_tolerance, 0.0, 0.1);
     o.h_max_iterations = static_cast<int>(doc.get_int("physics.h_max_iterations", def.h_max_iterations, 1));
   }
@@ -141,7 +146,12 @@ inline Scene read_scene(SceneDoc& doc, const std::string& default_name,
   s.description = doc.get_string("scene.description", "");
   s.dim = static_cast<int>(doc.get_int("scene.dimension", 1, 1));
   if (s.dim > 3) doc.fail_value("scene.dimension", "1, 2 or 3", s.dim);
-  s.physics = read_physics(doc, s.dim, individual_by_default && individual_by_default(s.kind));
+  // a file scene that says what problem it holds gets that problem's method
+  s.method_kind = s.kind == "particles_file"
+                      ? doc.get_choice("analysis.solution", "none", {"none", "shock_tube", "sedov_blast"})
+                      : s.kind;
+  s.physics =
+      read_physics(doc, s.dim, individual_by_default && individual_by_default(s.method_kind), s.method_kind);
   if (!doc.has("time.end")) doc.require_double("time.end");
   s.t_end = doc.get_double_in("time.end", 0.0, 0.0, 1e300);
   if (doc.has("time.output_times")) {

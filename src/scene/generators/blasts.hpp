@@ -6,6 +6,7 @@
 //    Sedov-Taylor solution (analysis/sedov_taylor.hpp).
 //  noh: rho0 = 1, v = -r_hat, P ~ 0; post-shock rho = ((g+1)/(g-1))^d behind the
 //    shock at r_s = (g-1)/2 t; pre-shock rho = (1 + t/r)^(d-1).
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <vector>
@@ -50,9 +51,11 @@ InitialConditions<Dim> generate_sedov(SceneDoc& doc, const Scene& scene) {
   return ic;
 }
 
-// Shock radius (the radius of the density peak, from the box centre) against R_s(t), and the density
-// against the Sedov-Taylor solution: L1 over 64 radial bins out to 1.25 R_s of
-// the bins' mean density against the exact density at the bin centre.
+// Shock radius (the mean radius, from the box centre, of the densest 1 % of
+// the particles: the densest one alone scatters by a smoothing length over the
+// shell) against R_s(t), and the density against the Sedov-Taylor solution: L1
+// over 64 radial bins out to 1.25 R_s of the bins' mean density against the
+// exact density at the bin centre.
 template <int Dim>
 AnalysisResult analyze_sedov(SceneDoc& doc, const Scene& scene, const HostState<Dim>& st) {
   const double rho0 = doc.get_double("initial.rho", 1.0), E = doc.get_double("initial.energy", 1.0);
@@ -84,7 +87,15 @@ AnalysisResult analyze_sedov(SceneDoc& doc, const Scene& scene, const HostState<
     l1 += std::fabs(sum[b] / count[b] - exact.sample((b + 0.5) * width, st.time, E, rho0).rho);
     ++bins;
   }
-  return {{{"shock_radius", r[peak]},
+  std::vector<std::size_t> order(r.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const std::size_t top = std::max<std::size_t>(1, r.size() / 100);
+  std::nth_element(order.begin(), order.begin() + (top - 1), order.end(), [&](std::size_t a, std::size_t b) {
+    return st.rho[a] > st.rho[b] || (st.rho[a] == st.rho[b] && a < b);
+  });
+  double shell = 0;
+  for (std::size_t k = 0; k < top; ++k) shell += r[order[k]];
+  return {{{"shock_radius", r.empty() ? 0.0 : shell / top},
            {"peak_density", st.rho[peak]},
            {"shock_radius_exact", rs},
            {"L1_rho_binned", bins ? l1 / bins : 0.0},
