@@ -10,6 +10,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "core/kokkos_args.hpp"
 #include "physics/presets.hpp"
@@ -51,9 +52,10 @@ void bench(const ksph::InitialConditions<3>& ic, const ksph::PhysicsOptions& o, 
   Run<K, ksph::CompactForceShapes> compact(ic, o);
   for (int r = 0; r < reps; ++r) half.once(), windows.once(), compact.once();
   const double n = static_cast<double>(ic.size());
-  for (auto [shape, t] : {std::pair<const char*, double>{"half_shell", half.best},
-                          {"windows", windows.best},
-                          {"compact_list", compact.best}})
+  // a named array, not a braced list in the range-for (nvcc's host pass rejects that)
+  const std::pair<const char*, double> shapes[] = {
+      {"half_shell", half.best}, {"windows", windows.best}, {"compact_list", compact.best}};
+  for (const auto& [shape, t] : shapes)
     std::printf("%d,%s,%.0f,%s,%.6f,%.4e\n", Space().concurrency(), name, n, shape, t, n / t);
 }
 }  // namespace
