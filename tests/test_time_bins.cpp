@@ -12,10 +12,11 @@
 namespace ksph::test {
 namespace {
 
-// The slots of an active set, on the host (a free function: nvcc allows no
-// device lambda inside a test body).
+// The slots of an active set, on the host (a free function with a spelled-out
+// return type: nvcc allows no device lambda inside a test body, nor in a
+// function whose return type is deduced).
 template <class S>
-auto active_slots(const ActiveSet<S>& a) {
+typename IndexView<S>::HostMirror active_slots(const ActiveSet<S>& a) {
   IndexView<S> list("list", std::max(1, a.count));
   Kokkos::parallel_for(
       Kokkos::RangePolicy<S>(0, a.count), KOKKOS_LAMBDA(int k) { list(k) = a(k); });
