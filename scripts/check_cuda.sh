@@ -43,7 +43,7 @@ fi
 [ "$status" -eq 0 ] || exit 1
 
 # Every target must exist as a linked program.
-targets=$(cmake --build "$build" --target help | sed -nE 's/^\.\.\. ([A-Za-z0-9_]+).*/\1/p' |
+targets=$(cmake --build "$build" --target help | sed -nE 's/^\.\.\. ([A-Za-z0-9_]+)( .*)?$/\1/p' |
   grep -vE '^(all|clean|depend|edit_cache|rebuild_cache|install|list_install_components|test|ksph_scene_doc|.*_autogen)$' || true)
 missing=0
 built=()
