@@ -65,6 +65,30 @@ if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
 endif()
 target_link_libraries(ksph_core INTERFACE ksph_scene_doc)
 
+# Ranks: MPI when enabled (the default set-up installs Debian's OpenMPI), else
+# one rank. Only src/parallel/comm_mpi.cpp names MPI, so the two builds differ
+# in that one object file.
+option(KSPH_ENABLE_MPI "Run on several MPI ranks under mpirun (needs an MPI, e.g. libopenmpi-dev)" ON)
+if(KSPH_ENABLE_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "ksph: KSPH_ENABLE_MPI is ON but no MPI was found: install libopenmpi-dev "
+                        "(bash scripts/setup.sh does) or configure with -DKSPH_ENABLE_MPI=OFF")
+  endif()
+  add_library(ksph_comm STATIC src/parallel/comm_mpi.cpp)
+  target_link_libraries(ksph_comm PUBLIC MPI::MPI_CXX)
+  message(STATUS "ksph: MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE})")
+else()
+  add_library(ksph_comm STATIC src/parallel/comm_serial.cpp)
+  message(STATUS "ksph: MPI off (one rank)")
+endif()
+target_include_directories(ksph_comm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(ksph_comm PUBLIC cxx_std_17)
+if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+  target_compile_options(ksph_comm PRIVATE --host-only)
+endif()
+target_link_libraries(ksph_core INTERFACE ksph_comm)
+
 # The default scene (`ksph run` without a file) is compiled in from inputs/.
 set(KSPH_DEFAULT_SCENE ${CMAKE_CURRENT_SOURCE_DIR}/inputs/default.toml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${KSPH_DEFAULT_SCENE})

@@ -44,7 +44,7 @@ fi
 
 # Every target must exist as a linked program.
 targets=$(cmake --build "$build" --target help | sed -nE 's/^\.\.\. ([A-Za-z0-9_]+)( .*)?$/\1/p' |
-  grep -vE '^(all|clean|depend|edit_cache|rebuild_cache|install|list_install_components|test|ksph_scene_doc|.*_autogen)$' || true)
+  grep -vE '^(all|clean|depend|edit_cache|rebuild_cache|install|list_install_components|test|ksph_scene_doc|ksph_comm|.*_autogen)$' || true)
 missing=0
 built=()
 for t in $targets; do

@@ -99,3 +99,29 @@ set_tests_properties(verify.ics_ten_million PROPERTIES LABELS "verify" TIMEOUT 1
 add_test(NAME switches.what_each_switch_does COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/verify_switches.py
                                                    $<TARGET_FILE:ksph> ${CMAKE_SOURCE_DIR}/inputs)
 set_tests_properties(switches.what_each_switch_does PROPERTIES LABELS "fast" TIMEOUT 600 ENVIRONMENT "OMP_PROC_BIND=false")
+
+# Distributed runs (KSPH_ENABLE_MPI): the same particles on 1, 2 and 3 ranks,
+# neighbour counts across rank boundaries against brute force.
+if(KSPH_ENABLE_MPI)
+  add_executable(mpi_check mpi_check.cpp)
+  target_link_libraries(mpi_check PRIVATE ksph_core)
+  foreach(case neighbours sod1d shear2d iad2d sedov3d clump1d)
+    add_test(NAME mpi.${case} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.py
+                                      $<TARGET_FILE:mpi_check> ${MPIEXEC_EXECUTABLE} ${case})
+    set_tests_properties(mpi.${case} PROPERTIES LABELS "fast" TIMEOUT 600 ENVIRONMENT "OMP_PROC_BIND=false")
+  endforeach()
+endif()
+if(KSPH_ENABLE_MPI)
+  foreach(t test_every_shipped_scene_matches_one_rank test_three_ranks_and_restart_on_other_rank_counts
+            test_a_bad_state_stops_every_rank test_a_failed_write_stops_every_rank test_individual_steps_are_refused)
+    add_test(NAME mpi.cli.${t} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_cli.py $<TARGET_FILE:ksph>
+                                       ${CMAKE_SOURCE_DIR}/inputs ${MPIEXEC_EXECUTABLE} ${t})
+    set_tests_properties(mpi.cli.${t} PROPERTIES LABELS "fast" TIMEOUT 900)
+  endforeach()
+endif()
+
+# The one-rank collectives of a build without MPI, compiled in every build.
+add_executable(test_comm_serial test_comm_serial.cpp ${CMAKE_SOURCE_DIR}/src/parallel/comm_serial.cpp)
+target_include_directories(test_comm_serial PRIVATE ${CMAKE_SOURCE_DIR}/src)
+add_test(NAME comm.one_rank_collectives COMMAND test_comm_serial)
+set_tests_properties(comm.one_rank_collectives PROPERTIES LABELS "fast")

@@ -13,12 +13,15 @@
 #include "app/run_scene.hpp"
 #include "app/wait_policy.hpp"
 #include "core/kokkos_args.hpp"
+#include "parallel/comm.hpp"
 
 int main(int argc, char** argv) {
   ksph::apply_wait_policy(argv);        // may run the program again with the wait setting
   setenv("OMP_PROC_BIND", "false", 0);  // quiet Kokkos' binding advice unless the user chose
   // Kokkos also answers a bare --help with its own text: keep --help/-h for ksph,
   // give Kokkos the rest (it removes the --kokkos-* flags it takes).
+  ksph::CommSession mpi(argc, argv);  // MPI under mpirun (before Kokkos: it may pick the GPU by rank)
+  const ksph::Comm& comm = ksph::Comm::world();
   ksph::KokkosArgs kokkos_args(argc, argv);
   std::vector<char*> args;
   bool help = false;
@@ -81,10 +84,17 @@ int main(int argc, char** argv) {
     }
     if (req.scene_path.empty() && req.restart.empty()) req.scene_text = ksph::kDefaultSceneText;
     return ksph::run_scene(req);
-  } catch (const ksph::SceneError& e) {
-    std::fprintf(stderr, "ksph: error: %s\n", e.what());
+  } catch (const ksph::SceneError& e) {  // every rank reads the same scene: every rank stops here
+    if (comm.root()) std::fprintf(stderr, "ksph: error: %s\n", e.what());
     return 2;
-  } catch (const std::exception& e) {
+  } catch (const ksph::RunFailure& e) {  // found by every rank together
+    if (comm.root()) std::fprintf(stderr, "ksph: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {  // perhaps one rank's alone: stop them all
+    if (comm.distributed()) {
+      std::fprintf(stderr, "ksph: error: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
+      comm.abort(1);
+    }
     std::fprintf(stderr, "ksph: error: %s\n", e.what());
     return 1;
   }

@@ -4,6 +4,7 @@
 // (src/app/run_<d>d.cpp), so the three instantiations build in parallel.
 #include <sys/resource.h>
 
+#include <optional>
 #include <sstream>
 
 #include "app/run_scene.hpp"
@@ -13,16 +14,12 @@
 #include "io/progress.hpp"
 #include "io/snapshot.hpp"
 #include "io/xdmf.hpp"
+#include "parallel/gather.hpp"
 #include "sim/last_good_state.hpp"
 #include "sim/simulation.hpp"
 #include "sim/state_check.hpp"
 
 namespace ksph {
-
-// The run went bad (a particle's state is not physical): exit status 1.
-struct RunFailure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // What a run starts from: a generator's initial conditions, or the particles
 // a loader kind read (ic then holds only the box).
@@ -52,24 +49,25 @@ inline std::string format_g(double v) {
 
 // The run's settings and cost so far; the caller adds the status, the
 // conservation and the errors. `healthy`: the state passed its check, so the
-// candidate statistics (a pass over the cell list) may run.
+// candidate statistics (a pass over the cell list) may run; n: the particles over every rank.
 template <class Sim>
 JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, const LastGoodState& last_good,
-                       double wall, long steps, bool healthy) {
+                       double wall, long steps, bool healthy, long n) {
   JsonObject j;
   j.add("scene", scene.name);
   j.add("kind", scene.kind);
   j.add("scene_file", req.scene_path.empty() ? std::string("(built-in)") : req.scene_path);
   j.add("dimension", Sim::Particles::dim);
-  j.add("particles", static_cast<long>(s.particles().size()));
+  j.add("particles", n);
+  j.add("ranks", Comm::world().size());
   j.add("time", s.time());
   j.add("steps", steps);
   j.add("total_steps", s.steps());
   j.add("wall_seconds", wall);
-  j.add("particle_steps_per_second", wall > 0 ? s.particles().size() * steps / wall : 0.0);
+  j.add("particle_steps_per_second", wall > 0 ? static_cast<double>(n) * steps / wall : 0.0);
   const double compute = wall - s.times().seconds(Phase::Output);
   j.add("particle_steps_per_second_without_output",
-        compute > 0 ? s.particles().size() * steps / compute : 0.0);
+        compute > 0 ? static_cast<double>(n) * steps / compute : 0.0);
   JsonObject phases;
   for (int p = 0; p < static_cast<int>(Phase::Count); ++p)
     phases.add(std::string(kPhaseNames[p]) + "_seconds", s.times().seconds(static_cast<Phase>(p)));
@@ -80,7 +78,6 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, const 
   // (sub)steps; all-active: what the same substeps would cost with every
   // particle active (a global run takes about as many steps as the substeps).
   JsonObject ts;
-  const long n = static_cast<long>(s.particles().size());
   const StepCounts c = s.step_counts();
   ts.add("mode", std::string(s.individual_steps() ? "individual" : "global"));
   const long updates = s.individual_steps() ? c.updates : n * steps;
@@ -99,7 +96,7 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, const 
     ts.add("particle_steps_per_bin", per_bin);
   }
   j.add_object("time_steps", ts);
-  if (healthy) {
+  if (healthy && !Comm::world().distributed()) {  // (a pass over one rank's whole cell list)
     const auto [dens_stats, force_stats] = s.candidate_stats();
     JsonObject cand;
     cand.add("density", dens_stats.per_neighbour());
@@ -108,7 +105,8 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, const 
     j.add_object("candidates_per_neighbour", cand);
   }
   j.add("peak_rss_bytes", peak_rss_bytes());
-  j.add("peak_rss_bytes_per_particle", static_cast<double>(peak_rss_bytes()) / s.particles().size());
+  j.add("peak_rss_bytes_per_particle",
+        static_cast<double>(peak_rss_bytes()) / std::max<std::size_t>(1, s.particles().size()));
   j.add("backend", Kokkos::DefaultExecutionSpace::name());
   j.add("threads", Kokkos::DefaultExecutionSpace().concurrency());
   j.add("kokkos_version", static_cast<long>(KOKKOS_VERSION));
@@ -152,6 +150,15 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     }
   }
   auto& s = *sim;
+  // Several ranks: every rank steps its own particles; rank 0 alone writes,
+  // from every rank's particles gathered (each rank takes part in the gather).
+  const Comm& comm = Comm::world();
+  const bool root = comm.root();
+  auto on_root_with_all = [&](const ParticleSet<Dim>& local, const auto& f) {
+    if (!comm.distributed()) return f(local);
+    const ParticleSet<Dim> all = gather_on_root(comm, local);
+    if (root) f(all);
+  };
   const auto fields = snapshot_fields(s.particles());
   const std::string out_s = out;
   std::string overrides;
@@ -170,24 +177,29 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   };
   LastGoodState last_good(out, scene.last_good_every, scene.last_good_seconds);
   auto write_state = [&] {
-    last_good.snapshot_coming();
-    last_good.snapshot_written(write_output(s.particles(), s.time(), s.steps(), s.last_dt()), s.time(),
-                               s.steps());
+    on_root_with_all(s.particles(), [&](const ParticleSet<Dim>& all) {
+      last_good.snapshot_coming();
+      last_good.snapshot_written(write_output(all, s.time(), s.steps(), s.last_dt()), s.time(), s.steps());
+    });
   };
-  DiagnosticsCsv diag((fs::path(out) / "diagnostics.csv").string(), !req.restart.empty());
+  std::optional<DiagnosticsCsv> diag;
+  if (root) diag.emplace((fs::path(out) / "diagnostics.csv").string(), !req.restart.empty());
   const Diagnostics d0 = s.diagnostics();
   if (req.restart.empty()) {
-    diag.write(0, d0);
+    if (root) diag->write(0, d0);
     write_state();
   } else {
     last_good.snapshot_written(req.restart, s.time(), s.steps());
   }
-  std::fprintf(stderr,
-               "ksph: %s (%s, %dD): %zu particles, %zu bytes/particle, t %.4g -> %.4g, output in %s\n",
-               scene.name.c_str(), scene.kind.c_str(), Dim, s.particles().size(),
-               s.particles().bytes_per_particle(), s.time(), scene.t_end, out.c_str());
-  Progress progress(scene.t_end, s.particles().size(), scene.progress_seconds);
-  progress.start(s.steps(), s.time());
+  const long n_all = s.global_size();
+  if (root)
+    std::fprintf(stderr,
+                 "ksph: %s (%s, %dD): %ld particles%s, %zu bytes/particle, t %.4g -> %.4g, output in %s\n",
+                 scene.name.c_str(), scene.kind.c_str(), Dim, n_all,
+                 comm.distributed() ? (" on " + std::to_string(comm.size()) + " ranks").c_str() : "",
+                 s.particles().bytes_per_particle(), s.time(), scene.t_end, out.c_str());
+  Progress progress(scene.t_end, static_cast<std::size_t>(n_all), root ? scene.progress_seconds : 1e300);
+  if (root) progress.start(s.steps(), s.time());
   s.times().reset();  // the phases of the step loop, not of the set-up
   const auto t0 = std::chrono::steady_clock::now();
   const long first_step = s.steps();
@@ -201,19 +213,28 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
       if (t_out <= s.time() * (1 + 1e-14)) continue;
       s.advance_to(t_out, [&](const Simulation<Dim, K>& sm) {
         if (sm.steps() == nan_step) inject_nan(sm.particles());
-        const StateFault fault = check_state(sm.particles());
-        if (fault.found)
+        StateFault fault = check_state(sm.particles());
+        bool bad = fault.found;
+        if (comm.distributed() &&
+            (bad = comm.any(fault.found)))  // every rank stops; rank 0 names the particle
+          on_root_with_all(sm.particles(), [&](const ParticleSet<Dim>& all) { fault = check_state(all); });
+        if (bad)
           throw StateFailure(
               "step " + std::to_string(sm.steps()) + ", t = " + format_g(sm.time()) + ": " + fault.describe(),
               fault);
-        // only a synchronised state can be restarted (individual steps: every block's end)
-        if (sm.synchronised() && last_good.due(sm.steps())) {
+        // only a synchronised state can be restarted (individual steps: every block's end);
+        // rank 0's clock decides for every rank
+        bool keep = sm.synchronised() && root && last_good.due(sm.steps());
+        if (comm.distributed()) keep = comm.max(keep ? 1.0 : 0.0) > 0.0;
+        if (keep) {
           auto scope = s.times().time(Phase::Output);
-          last_good.keep(sm.time(), sm.steps(), [&](const std::string& path) {
-            write_snapshot(
-                path, sm.particles(), sm.box(), scene.physics,
-                SnapshotInfo{sm.time(), sm.steps(), sm.last_dt(), doc.text(), scene.name, overrides},
-                "last_good");
+          on_root_with_all(sm.particles(), [&](const ParticleSet<Dim>& all) {
+            last_good.keep(sm.time(), sm.steps(), [&](const std::string& path) {
+              write_snapshot(
+                  path, all, sm.box(), scene.physics,
+                  SnapshotInfo{sm.time(), sm.steps(), sm.last_dt(), doc.text(), scene.name, overrides},
+                  "last_good");
+            });
           });
         }
         max_unconverged = std::max(max_unconverged, sm.last_density_report().unconverged);
@@ -221,9 +242,10 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
         // particles are only predicted), global steps: every diagnostics_every steps
         if (sm.individual_steps() ? sm.synchronised() : sm.steps() % scene.diagnostics_every == 0) {
           auto scope = s.times().time(Phase::Output);
-          diag.write(sm.steps(), sm.diagnostics());
+          const Diagnostics d = sm.diagnostics();
+          if (root) diag->write(sm.steps(), d);
         }
-        progress.update(sm.steps(), sm.time(), sm.last_dt());
+        if (root) progress.update(sm.steps(), sm.time(), sm.last_dt());
       });
       write_state();
     }
@@ -233,6 +255,12 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     progress.finish();
     // A failure inside a step (neighbour search, time step) names no particle: look for one.
     const auto* sf = dynamic_cast<const StateFailure*>(&e);
+    if (comm.distributed() && !sf) {  // one rank's own failure: no rank may wait for it in a collective
+      std::fprintf(stderr, "ksph: error: rank %d of %d: step %ld, t = %s: %s\n", comm.rank(), comm.size(),
+                   s.steps() + 1, format_g(s.time()).c_str(), e.what());
+      comm.abort(1);
+    }
+    if (!root) throw RunFailure("the run failed (rank 0 reports it)");
     const StateFault fault = sf ? sf->fault : check_state(s.particles());
     std::string what = sf ? e.what()
                           : "step " + std::to_string(s.steps() + 1) + ", t = " + format_g(s.time()) + ": " +
@@ -244,7 +272,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
       kept = last_good.hand_over((fs::path(out_s) / name).string(), renamed);
       if (renamed) {  // the checkpoint joins the series
         ++next_snapshot;
-        entries.push_back({name, last_good.time(), s.particles().size()});
+        entries.push_back({name, last_good.time(), static_cast<std::size_t>(n_all)});
         write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
       }
       what += "; the last good state (step " + std::to_string(last_good.steps()) +
@@ -262,29 +290,34 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     }
     failure.add("last_good_snapshot", kept);
     failure.add("last_good_time", last_good.empty() ? 0.0 : last_good.time());
-    JsonObject j = run_summary(scene, req, s, last_good, seconds_so_far(), s.steps() - first_step, false);
+    JsonObject j =
+        run_summary(scene, req, s, last_good, seconds_so_far(), s.steps() - first_step, false, n_all);
     j.add("status", std::string("failed"));
     j.add_object("failure", failure);
     write_file_atomically((fs::path(out) / "summary.json").string(), j.str() + "\n", "summary");
     throw RunFailure("the run failed at " + what + "; summary.json marks it failed");
   }
-  progress.finish();
-  last_good.discard();
+  if (root) progress.finish();
+  if (root) last_good.discard();
   const double wall = seconds_so_far();
   const Diagnostics d1 = s.diagnostics();
+  std::optional<ParticleSet<Dim>> gathered;  // several ranks: every particle, on rank 0
+  if (comm.distributed()) gathered = gather_on_root(comm, s.particles());
+  if (!root) return 0;
+  const ParticleSet<Dim>& all = gathered ? *gathered : s.particles();
 
   // analysis against the exact or analytic solution
   HostState<Dim> st;
   st.box = s.box();
   st.time = s.time();
   for (int d = 0; d < Dim; ++d) {
-    st.x[d] = host_component(s.particles(), Vector::Position, d);
-    st.v[d] = host_component(s.particles(), Vector::Velocity, d);
+    st.x[d] = host_component(all, Vector::Position, d);
+    st.v[d] = host_component(all, Vector::Velocity, d);
   }
-  st.m = host_scalar(s.particles(), Scalar::Mass);
-  st.rho = host_scalar(s.particles(), Scalar::Density);
-  st.P = host_scalar(s.particles(), Scalar::Pressure);
-  st.h = host_scalar(s.particles(), Scalar::SmoothingLength);
+  st.m = host_scalar(all, Scalar::Mass);
+  st.rho = host_scalar(all, Scalar::Density);
+  st.P = host_scalar(all, Scalar::Pressure);
+  st.h = host_scalar(all, Scalar::SmoothingLength);
   JsonObject errors;
   if (auto ana = kind.analysis<Dim>()) {  // each kind owns its analysis and its extra files
     const AnalysisResult r = ana(doc, scene, st);
@@ -293,7 +326,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
       write_file_atomically((fs::path(out) / name).string(), text, "profile");
   }
   const long steps = s.steps() - first_step;
-  JsonObject j = run_summary(scene, req, s, last_good, wall, steps, true);
+  JsonObject j = run_summary(scene, req, s, last_good, wall, steps, true, n_all);
   j.add("status", std::string("completed"));
   JsonObject cons;
   cons.add("mass_initial", d0.mass);
@@ -311,7 +344,8 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   std::fprintf(stderr,
                "ksph: done: %ld steps in %.2f s (%.3g particle-steps/s); wrote %d snapshots, snapshots.xmf, "
                "diagnostics.csv, summary.json in %s\n",
-               steps, wall, wall > 0 ? s.particles().size() * steps / wall : 0.0, next_snapshot, out.c_str());
+               steps, wall, wall > 0 ? static_cast<double>(n_all) * steps / wall : 0.0, next_snapshot,
+               out.c_str());
   std::string line;
   for (int p = 0; p < static_cast<int>(Phase::Count); ++p) {
     char buf[64];
@@ -346,7 +380,14 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
   }
   if (req.restart.empty() && start.size() == 0)
     throw SceneError(doc.file() + ": the scene generates no particles");
+  const Comm& comm = Comm::world();
+  if (comm.distributed() && scene.physics.individual_steps_active() && !req.check_only &&
+      req.write_initial.empty())
+    throw SceneError(doc.file() + ": physics.time_steps = \"individual\" does not run on " +
+                     std::to_string(comm.size()) +
+                     " MPI ranks yet; run it on one rank, or with --set physics.time_steps=global");
   if (!req.write_initial.empty()) {  // the initial conditions as a particle file, and nothing else
+    if (!comm.root()) return 0;
     write_initial_file<Dim>(
         req.write_initial,
         start.loaded ? initial_columns(start.particles) : initial_columns(start.ic, scene.physics),
@@ -361,6 +402,7 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
   const std::size_t bytes = ParticleSet<Dim>(0, scene.physics.required_fields())
                                 .bytes_per_particle();  // what the run will allocate
   if (req.check_only) {
+    if (!comm.root()) return 0;
     // the keys of the kind's own method that apply here (no conductivity keys without it)
     const KindMethod km = kind_method(scene.method_kind, scene.physics.gamma, Dim);
     std::string keys;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,12 @@
 #include "scene/registry.hpp"
 
 namespace ksph {
+
+// The run went bad (a particle's state is not physical): exit status 1. On
+// several ranks every rank throws it (they found it together); rank 0 reports it.
+struct RunFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct RunRequest {
   std::string scene_path;  // empty: the built-in default scene

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/fields.hpp"
 #include "core/types.hpp"
@@ -86,11 +87,49 @@ class ParticleSet {
     permute(ids_, perm);
   }
 
+  // Room before the Views must grow (resize() beyond it reallocates).
+  std::size_t capacity() const { return ids_.extent(0) >= kViewPad ? ids_.extent(0) - kViewPad : 0; }
+
+  // Sets the particle count to n, keeping the first min(n, size()) particles;
+  // the Views grow (to a quarter more than asked) only past their capacity.
+  // The kViewPad entries past the last particle are zeroed again.
+  void resize(std::size_t n) {
+    if (n > capacity()) {
+      ParticleSet bigger;
+      bigger.fields_ = fields_;
+      bigger.allocate(n + n / 4);
+      const std::pair<std::size_t, std::size_t> keep(0, n_);
+      for (int f = 0; f < kScalarCount; ++f)
+        if (fields_.has(static_cast<Scalar>(f)))
+          Kokkos::deep_copy(Kokkos::subview(bigger.scalars_[f], keep), Kokkos::subview(scalars_[f], keep));
+      for (int d = 0; d < Dim; ++d)
+        Kokkos::deep_copy(Kokkos::subview(bigger.position_, keep, d), Kokkos::subview(position_, keep, d));
+      for (int f = 0; f < kVectorCount; ++f)
+        if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
+          for (int d = 0; d < Dim; ++d)
+            Kokkos::deep_copy(Kokkos::subview(bigger.vectors_[f], keep, d),
+                              Kokkos::subview(vectors_[f], keep, d));
+      Kokkos::deep_copy(Kokkos::subview(bigger.ids_, keep), Kokkos::subview(ids_, keep));
+      bigger.scratch_ = scratch_;
+      *this = bigger;
+    }
+    n_ = n;
+    const std::pair<std::size_t, std::size_t> pad(n, n + kViewPad);
+    for (int f = 0; f < kScalarCount; ++f)
+      if (fields_.has(static_cast<Scalar>(f))) Kokkos::deep_copy(Kokkos::subview(scalars_[f], pad), Real(0));
+    for (int d = 0; d < Dim; ++d) Kokkos::deep_copy(Kokkos::subview(position_, pad, d), Coord(0));
+    for (int f = 0; f < kVectorCount; ++f)
+      if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
+        for (int d = 0; d < Dim; ++d) Kokkos::deep_copy(Kokkos::subview(vectors_[f], pad, d), Real(0));
+    Kokkos::deep_copy(Kokkos::subview(ids_, pad), ParticleId(0));
+  }
+
   // Makes this a deep copy of `o`, allocating only when the size or fields differ.
   void copy_from(const ParticleSet& o) {
-    if (n_ != o.n_ || !(fields_ == o.fields_)) {
+    if (n_ != o.n_ || !(fields_ == o.fields_) || capacity() != o.capacity()) {
       fields_ = o.fields_;
-      allocate(o.n_);
+      allocate(o.capacity());
+      n_ = o.n_;
     }
     for (int f = 0; f < kScalarCount; ++f)
       if (fields_.has(static_cast<Scalar>(f))) Kokkos::deep_copy(scalars_[f], o.scalars_[f]);

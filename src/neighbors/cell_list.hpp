@@ -21,14 +21,17 @@ class CellList {
   // Bins the first n particles of x. Throws std::invalid_argument on NaN/inf
   // positions or positions outside the box (the drift wraps periodic axes).
   // A particle exactly on the upper face of a periodic axis is moved to the
-  // lower face, so every particle lies inside its cell.
-  void build(const CellGrid<Dim>& grid, const CoordView<Dim, Space>& x, std::size_t n) {
+  // lower face, so every particle lies inside its cell. With ids, each cell's
+  // particles are in id order (the same order whichever rank or slot they came
+  // from); without, in index order.
+  void build(const CellGrid<Dim>& grid, const CoordView<Dim, Space>& x, std::size_t n,
+             const IdView<Space>& ids = IdView<Space>()) {
     grid_ = grid;
     n_ = n;
     reordered_ = false;
     grow(n, static_cast<std::size_t>(grid.total));
     check_positions(grid, x, static_cast<int>(n));
-    detail_build(grid, x, static_cast<int>(n));
+    detail_build(grid, x, static_cast<int>(n), ids);
   }
 
   // Call after ParticleSet::reorder(permutation()): particle k now sits in slot k.
@@ -90,7 +93,7 @@ class CellList {
     }
   }
 
-  void detail_build(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x, int n) {
+  void detail_build(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x, int n, const IdView<Space>& ids) {
     const int nc = g.total;
     auto cell_of = cell_of_;
     auto counts = counts_;
@@ -127,13 +130,14 @@ class CellList {
           perm(offsets(c) + Kokkos::atomic_fetch_add(&cursor(c), 1)) = i;
         });
     // Insertion sort per cell (cells hold tens of particles): deterministic order.
+    const bool by_id = ids.extent(0) > 0;
     Kokkos::parallel_for(
         "ksph::cells::sort", Kokkos::RangePolicy<Space>(0, nc), KOKKOS_LAMBDA(int c) {
           const int b = offsets(c), e = offsets(c + 1);
           for (int k = b + 1; k < e; ++k) {
             const int v = perm(k);
             int m = k - 1;
-            while (m >= b && perm(m) > v) {
+            while (m >= b && (by_id ? ids(perm(m)) > ids(v) : perm(m) > v)) {
               perm(m + 1) = perm(m);
               --m;
             }

@@ -29,6 +29,9 @@ template <class Space>
 struct PairScratch {
   Kokkos::View<Real**, Kokkos::LayoutLeft, typename Space::memory_space> sums;
   int slabs = 0;  // slabs of the last pass; 0: it ran gather-style (too few slabs)
+  // The largest radius over every rank (several MPI ranks): the slabs, and so
+  // each particle's order of sums, must not depend on which particles a rank holds.
+  double (*global_max)(double) = nullptr;
   void reserve(std::size_t n, int columns) {
     if (sums.extent(0) < padded(n) || static_cast<int>(sums.extent(1)) < columns)
       sums = decltype(sums)(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::pair_scratch"), padded(n),
@@ -110,6 +113,7 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
   Kokkos::parallel_reduce(
       name + "::radius", Kokkos::RangePolicy<Space>(0, n),
       [=](int i, double& m) { m = std::max(m, ev.radius(i, ev.load_i(i))); }, Kokkos::Max<double>(R_max));
+  if (scratch.global_max) R_max = scratch.global_max(R_max);
   const double cell = g.extent[a] / g.n[a];
   const int thick = std::max(1, static_cast<int>(std::ceil(R_max / cell * (1.0 + 1e-12))));
   int K = g.n[a] / thick;

@@ -18,18 +18,44 @@
 
 namespace ksph {
 
+// What a force evaluation tells other ranks' ghosts between its phases
+// (parallel/ghost_sync.hpp); on one rank, nothing.
+struct NoGhosts {
+  template <class P>
+  bool density_done(const P&) const {
+    return true;  // false: h outgrew the halo, the evaluation stops there
+  }
+  template <class P, class M>
+  void iad_done(const P&, const M&) const {}
+  template <class P>
+  void switch_done(const P&) const {}
+  template <class P>
+  void conductivity_done(const P&) const {}
+  // The active set is every owned particle of every rank (so the half shell runs over all).
+  bool all_owned_active() const { return false; }
+  // A maximum over every rank (nullptr: this rank holds every particle).
+  static constexpr double (*global_max)(double) = nullptr;
+};
+
+// The cell grid of a bin: cells follow the typical support, capped near the
+// particle count (both global on several ranks, so every rank has one grid).
+template <int Dim, class K>
+CellGrid<Dim> force_cell_grid(const Box<Dim>& box, double typical_h, std::size_t n_total) {
+  return make_cell_grid(box, std::min(K::radius * typical_h, max_search_radius(box)), n_total);
+}
+
 template <int Dim, class K, class Space, class Shapes>
 class ForceRecipe {
  public:
   using Particles = ParticleSet<Dim, Space>;
 
   // Cell list for the current positions; particles move into cell order.
-  void bin(Particles& ps, const Box<Dim>& box, PhaseTimes& times) {
+  // grid: force_cell_grid of the run's typical h and particle count (none: this set's).
+  void bin(Particles& ps, const Box<Dim>& box, PhaseTimes& times, const CellGrid<Dim>* grid = nullptr) {
     auto scope = times.time(Phase::Bin);
     const std::size_t n = ps.size();
-    // Cells follow the typical support; particles with other h search their own radius.
-    cells_.build(make_cell_grid(box, std::min(K::radius * typical_h(ps), max_search_radius(box)), n),
-                 ps.position(), n);
+    // Particles with other h than the typical one search their own radius.
+    cells_.build(grid ? *grid : force_cell_grid<Dim, K>(box, typical_h(ps), n), ps.position(), n, ps.ids());
     // Every loop sweeps slot ranges, so the particles move into cell order
     // whenever one of them left it (a copy of each attribute, a few per cent of a step).
     if (cells_.displaced() > 0) ps.reorder(cells_.permutation());
@@ -39,9 +65,10 @@ class ForceRecipe {
   // Density and h, EOS, the viscosity switch, IAD, force factors and forces of
   // the active particles (after bin()). Inactive particles are read as they
   // are (predicted). elapsed(i): the time since i's last evaluation (0: none).
-  template <class Elapsed>
-  void evaluate(Particles& ps, const Box<Dim>& box, const PhysicsOptions& opt, PhaseTimes& times,
-                const ActiveSet<Space>& active, const Elapsed& elapsed) {
+  // Returns false when ghosts.density_done() stopped it (h outgrew the halo).
+  template <class Elapsed, class Ghosts = NoGhosts>
+  bool evaluate(Particles& ps, const Box<Dim>& box, const PhysicsOptions& opt, PhaseTimes& times,
+                const ActiveSet<Space>& active, const Elapsed& elapsed, const Ghosts& ghosts = Ghosts{}) {
     const std::size_t n = ps.size();
     allocate(ps);
     const bool all = active.count == static_cast<int>(n) && active.list.extent(0) == 0;
@@ -57,27 +84,34 @@ class ForceRecipe {
       density_iterations_ += density_report_.iterations;
       density_visits_ += density_report_.particle_visits;
       ++evaluations_;
+      if (!ghosts.density_done(ps)) return false;
     }
     if (opt.gradient == Gradient::IAD) {
       // every particle: C_j of an inactive neighbour moves with its neighbours
       auto scope = times.time(Phase::Iad);
       compute_iad<Dim, Space, K, Shapes::density>(ps, cells_, iad_);  // singular tau_i: kernel gradient
+      ghosts.iad_done(ps, iad_);
     }
     auto scope = times.time(Phase::Force);
     update_thermodynamics(ps, opt);
     update_viscosity_switch(ps, opt, K::radius, active, elapsed, divv_before_);
+    ghosts.switch_done(ps);
     update_conductivity_switch<K, Shapes::density>(ps, cells_, opt, active, elapsed, conductivity_);
+    ghosts.conductivity_done(ps);
     prepare_forces(ps, opt, factors_);
     // The half shell runs every pair once, so every particle; a subset gathers,
     // at about twice the cost per particle: beyond half the particles active
     // the half shell over all is cheaper (the inactive results go unused).
     // (A half shell over a subset's pairs measured slower still: every
     // inactive particle walks its windows to find the active ones.)
-    const bool half_shell = Shapes::force == LoopShape::HalfShell && 2 * active.count > static_cast<int>(n);
+    const bool half_shell = Shapes::force == LoopShape::HalfShell &&
+                            (ghosts.all_owned_active() || 2 * active.count > static_cast<int>(n));
     const ActiveSet<Space> pass = half_shell ? ActiveSet<Space>::all(static_cast<int>(n)) : active;
     // force pairs count within either support: each particle's search radius
     force_reach(ps, pass);
+    pair_scratch_.global_max = Ghosts::global_max;
     with_force_scheme(opt, [&](auto scheme) { force_pass<decltype(scheme)>(ps, opt, pass, half_shell); });
+    return true;
   }
 
   // search_(i): the largest support that reaches particle i (its own included).

@@ -9,10 +9,10 @@
 
 namespace ksph {
 
-enum class Phase : int { Bin, Density, Iad, Force, Integrate, Output, Count };
+enum class Phase : int { Bin, Density, Iad, Force, Integrate, Output, Exchange, Count };
 
 inline constexpr std::array<const char*, static_cast<int>(Phase::Count)> kPhaseNames = {
-    "bin_reorder", "density_h", "iad", "force", "integrate", "output"};
+    "bin_reorder", "density_h", "iad", "force", "integrate", "output", "exchange"};
 
 class PhaseTimes {
  public:

@@ -5,6 +5,10 @@
 // Either way one substep is: drift every particle (sim/leapfrog.hpp), bin and
 // reorder, pick the active set, evaluate forces on it (sim/force_recipe.hpp),
 // close the active particles' kicks.
+// On several MPI ranks (parallel/distribution.hpp) each rank steps the
+// particles it owns: after the drift they migrate to their cells' owners, the
+// force evaluation adds ghosts within the halo and refreshes them between its
+// phases, and the ghosts go again before the kick is closed. Global steps only.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -13,6 +17,7 @@
 #include <string>
 #include <utility>
 
+#include "parallel/ghost_sync.hpp"
 #include "sim/block_timeline.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/force_recipe.hpp"
@@ -20,6 +25,22 @@
 #include "sim/upload.hpp"
 
 namespace ksph {
+
+namespace detail {
+// sum of ln h and the largest h over the first n particles (a free function: nvcc
+// forbids extended lambdas in private member functions)
+template <class View>
+void log_sum_and_max(const View& h, int n, double& sum_log, double& hmax) {
+  using Space = typename View::execution_space;
+  Kokkos::parallel_reduce(
+      "ksph::dist::h", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int i, double& s, double& m) {
+        s += math::log(static_cast<double>(h(i)));
+        m = math::max(m, static_cast<double>(h(i)));
+      },
+      sum_log, Kokkos::Max<double>(hmax));
+}
+}  // namespace detail
 
 // Shapes: the loop shape of each pass (neighbors/neighbor_loop.hpp).
 template <int Dim, class K, class Space = Kokkos::DefaultExecutionSpace, class Shapes = DefaultShapes<Space>>
@@ -31,8 +52,10 @@ class Simulation {
     opt_.validate();
     box_.validate();
     ps_ = upload<Dim, Space>(ic, opt_);
+    distribute();
     compute_forces();
     accept_new_rates();
+    release_ghosts();
   }
 
   // Starts from particles read elsewhere (a particle file): the attributes of
@@ -42,8 +65,10 @@ class Simulation {
       : box_(box), opt_(opt), ps_(std::move(ps)) {
     opt_.validate();
     box_.validate();
+    distribute();
     compute_forces();
     accept_new_rates();
+    release_ghosts();
   }
 
   // Continues from a saved state: `ps` holds every attribute of the physics as
@@ -54,12 +79,17 @@ class Simulation {
       : box_(box), opt_(opt), ps_(std::move(ps)), t_(t), last_dt_(last_dt), steps_(steps) {
     opt_.validate();
     box_.validate();
+    distribute();
   }
 
+  // This rank's particles (every particle on one rank).
   const Particles& particles() const { return ps_; }
   Particles& particles() { return ps_; }
   const Box<Dim>& box() const { return box_; }
   const PhysicsOptions& options() const { return opt_; }
+  // Particles over every rank.
+  long global_size() const { return dist_ ? dist_->global_count(ps_) : static_cast<long>(ps_.size()); }
+  const Distribution<Dim, Space>* distribution() const { return dist_.get(); }
   double time() const { return t_; }
   long steps() const { return steps_; }
   const DensityReport& last_density_report() const { return forces_.density_report(); }
@@ -80,7 +110,7 @@ class Simulation {
     Kokkos::parallel_reduce(
         "ksph::dt", Kokkos::RangePolicy<Space>(0, ps_.size()),
         KOKKOS_LAMBDA(int i, double& m) { m = math::min(m, crit(i)); }, Kokkos::Min<double>(dt));
-    return dt;
+    return dist_ ? dist_->comm().min(dt) : dt;
   }
 
   // Advances to exactly t_target (synchronised there), shortening the last
@@ -122,12 +152,16 @@ class Simulation {
       auto scope = times_.time(Phase::Integrate);
       drift(ps_, box_, opt_, dt);
     }
+    if (dist_) {
+      auto scope = times_.time(Phase::Exchange);
+      dist_->migrate(ps_);
+    }
     compute_forces(dt);
     {
       auto scope = times_.time(Phase::Integrate);
-      kick(ps_, forces_.a_new(), forces_.rate_new(), ActiveSet<Space>::all(static_cast<int>(ps_.size())),
-           SameStep{dt});
+      kick(ps_, forces_.a_new(), forces_.rate_new(), evaluated(), SameStep{dt});
     }
+    release_ghosts();
     t_ += dt;
     ++steps_;
     last_dt_ = dt;
@@ -183,6 +217,11 @@ class Simulation {
           if (Dim > 2) p2 += m * f.v(i, Dim > 2 ? 2 : 0);
         },
         d.kinetic, d.thermal, d.mass, px, py, pz);
+    if (dist_) {
+      const Comm& c = dist_->comm();
+      d.kinetic = c.sum(d.kinetic), d.thermal = c.sum(d.thermal), d.mass = c.sum(d.mass);
+      px = c.sum(px), py = c.sum(py), pz = c.sum(pz);
+    }
     d.momentum = {px, py, pz};
     Kokkos::parallel_reduce(
         "ksph::diag::ranges", Kokkos::RangePolicy<Space>(0, ps_.size()),
@@ -196,20 +235,42 @@ class Simulation {
         Kokkos::Min<double>(d.h_min), Kokkos::Max<double>(d.h_max), Kokkos::Min<double>(d.nnb_min),
         Kokkos::Max<double>(d.nnb_max));
     d.h_unconverged = forces_.density_report().unconverged;
+    if (dist_) {
+      const Comm& c = dist_->comm();
+      d.h_min = c.min(d.h_min), d.h_max = c.max(d.h_max), d.nnb_min = c.min(d.nnb_min),
+      d.nnb_max = c.max(d.nnb_max);
+      d.h_unconverged = static_cast<int>(c.sum(static_cast<long>(d.h_unconverged)));
+    }
     return d;
   }
 
   // After the first force evaluation the "old" rates are the new ones.
   void accept_new_rates() {
-    Kokkos::deep_copy(ps_.vector(Vector::Acceleration), forces_.a_new());
-    if (ps_.has(Scalar::ThermalRate)) Kokkos::deep_copy(ps_.scalar(Scalar::ThermalRate), forces_.rate_new());
+    const std::pair<std::size_t, std::size_t> all(0, ps_.size());
+    Kokkos::deep_copy(Kokkos::subview(ps_.vector(Vector::Acceleration), all, Kokkos::ALL),
+                      Kokkos::subview(forces_.a_new(), all, Kokkos::ALL));
+    if (ps_.has(Scalar::ThermalRate))
+      Kokkos::deep_copy(Kokkos::subview(ps_.scalar(Scalar::ThermalRate), all),
+                        Kokkos::subview(forces_.rate_new(), all));
   }
 
   // Forces on every particle at the current state, `since` after the last evaluation (0: the first).
+  // On several ranks the ghosts stay until release_ghosts().
   void compute_forces(double since = 0.0) {
+    if (dist_) return compute_forces_distributed(since);
     forces_.bin(ps_, box_, times_);
     forces_.evaluate(ps_, box_, opt_, times_, ActiveSet<Space>::all(static_cast<int>(ps_.size())),
                      SameStep{since});
+  }
+
+  // The particles the last evaluation gave forces (this rank's own).
+  ActiveSet<Space> evaluated() const {
+    return dist_ ? dist_->owned() : ActiveSet<Space>::all(static_cast<int>(ps_.size()));
+  }
+  void release_ghosts() {
+    if (!dist_) return;
+    auto scope = times_.time(Phase::Exchange);
+    dist_->drop_ghosts(ps_);
   }
 
   // Slabs of the last half-shell force pass (0: it ran gather-style).
@@ -236,6 +297,57 @@ class Simulation {
   std::pair<CandidateStats, CandidateStats> candidate_stats() { return forces_.candidate_stats(ps_); }
 
  private:
+  // Several ranks: each keeps the particles of its domain cells.
+  void distribute() {
+    const Comm& comm = Comm::world();
+    if (!comm.distributed()) return;
+    if (opt_.individual_steps_active())
+      throw std::invalid_argument(
+          "individual time steps do not run on more than one MPI rank yet: set time_steps.individual = false "
+          "or run on one rank");
+    dist_ = std::make_unique<Distribution<Dim, Space>>(comm, box_);
+    auto scope = times_.time(Phase::Exchange);
+    dist_->keep_owned(ps_);
+  }
+
+  // Ghosts within the halo, bin, evaluate; a halo that the new h outgrew is
+  // widened and the evaluation repeated from the same state.
+  void compute_forces_distributed(double since) {
+    const Comm& comm = dist_->comm();
+    double sum_log = 0.0, hmax = 0.0;
+    detail::log_sum_and_max(ps_.scalar(Scalar::SmoothingLength), static_cast<int>(ps_.size()), sum_log, hmax);
+    const long n_total = comm.sum(static_cast<long>(ps_.size()));
+    double typical = std::exp(comm.sum(sum_log) / std::max(1L, n_total));
+    if (!std::isfinite(typical) || !(typical > 0.0)) typical = 1.0;
+    const CellGrid<Dim> grid = force_cell_grid<Dim, K>(box_, typical, static_cast<std::size_t>(n_total));
+    double width = 1.1 * K::radius * comm.max(hmax) + grid.width;
+    for (;;) {
+      {
+        auto scope = times_.time(Phase::Exchange);
+        dist_->add_ghosts(ps_, width);
+      }
+      forces_.bin(ps_, box_, times_, &grid);
+      dist_->locate(forces_.cells().permutation());
+      if (!h_before_.extent(0) || h_before_.extent(0) < ps_.size())
+        h_before_ = ScalarView<Space>("ksph::dist::h_before", ps_.capacity());
+      const std::pair<std::size_t, std::size_t> all(0, ps_.size());
+      const auto hs = ps_.scalar(Scalar::SmoothingLength);
+      Kokkos::deep_copy(Kokkos::subview(h_before_, all), Kokkos::subview(hs, all));
+      double needed = 0.0;
+      const GhostSync<Dim, Space> sync{dist_.get(), K::radius, width, grid.width, &needed};
+      if (forces_.evaluate(ps_, box_, opt_, times_, dist_->owned(), SameStep{since}, sync)) return;
+      Kokkos::deep_copy(Kokkos::subview(hs, all), Kokkos::subview(h_before_, all));
+      release_ghosts();
+      width = 1.1 * needed;
+      ++halo_retries_;
+    }
+  }
+
+ public:
+  // Evaluations repeated because h outgrew the halo (several ranks).
+  long halo_retries() const { return halo_retries_; }
+
+ private:
   void check_dt(double dt) const {
     if (!(dt > 0.0) || !std::isfinite(dt))
       throw std::runtime_error("time step " + std::to_string(dt) + " at t = " + std::to_string(t_) +
@@ -246,6 +358,9 @@ class Simulation {
   PhysicsOptions opt_;
   Particles ps_;
   ForceRecipe<Dim, K, Space, Shapes> forces_;
+  std::unique_ptr<Distribution<Dim, Space>> dist_;
+  ScalarView<Space> h_before_;
+  long halo_retries_ = 0;
   BlockTimeline<Dim, Space> timeline_;
   double t_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;

@@ -1,0 +1,281 @@
+#pragma once
+// A rank's share of a distributed run: its owned particles (those in its
+// domain cells, parallel/domain_map.hpp) and, while forces are evaluated,
+// ghost copies of the other ranks' particles within the halo width.
+//
+//   keep_owned   from a full set that every rank holds (the start)
+//   migrate      after a drift: particles whose domain cell belongs to
+//                another rank move there with every attribute
+//   add_ghosts   owned particles first, ghosts after (whole records)
+//   locate       after the cell list reordered the particles: where the
+//                owned particles, the sent ones and the ghosts now sit
+//   refresh      the ghosts take their owners' new values of some fields
+//   drop_ghosts  back to the owned particles, in their cell order
+//
+// Messages go through host buffers (parallel/comm.hpp); rows keep the
+// sender's slot order, so what arrives never depends on timing.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "neighbors/pair_contract.hpp"
+#include "parallel/comm.hpp"
+#include "parallel/domain_map.hpp"
+#include "parallel/particle_records.hpp"
+
+namespace ksph {
+
+namespace detail {
+template <int Dim, class Space>
+IndexView<Space> domain_cells(const CoordView<Dim, Space>& x, int n, const DomainGrid<Dim>& g) {
+  IndexView<Space> c(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::cell"), std::max(1, n));
+  Kokkos::parallel_for(
+      "ksph::dist::domain_cell", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+        double p[Dim];
+        for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
+        c(i) = g.cell(p);
+      });
+  return c;
+}
+template <class Space>
+IndexView<Space> to_device(const std::vector<int>& v, const char* name) {
+  IndexView<Space> d(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
+                     std::max<std::size_t>(1, v.size()));
+  auto h = Kokkos::create_mirror_view(d);
+  for (std::size_t k = 0; k < v.size(); ++k) h(k) = v[k];
+  Kokkos::deep_copy(d, h);
+  return d;
+}
+template <class Space>
+void invert_permutation(const IndexView<Space>& perm, int n, const IndexView<Space>& where) {
+  Kokkos::parallel_for(
+      "ksph::dist::where", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int s) { where(perm(s)) = s; });
+}
+template <class Space>
+void map_through(const IndexView<Space>& where, const IndexView<Space>& in, int first, int count,
+                 const IndexView<Space>& out) {
+  const bool listed = in.extent(0) > 0;
+  Kokkos::parallel_for(
+      "ksph::dist::map", Kokkos::RangePolicy<Space>(0, count),
+      KOKKOS_LAMBDA(int k) { out(k) = where(listed ? in(k) : first + k); });
+}
+// slots s < n with keep(perm(s)) (perm(s) < n_own), ascending, then the others ascending
+template <class Space>
+int split_owned(const IndexView<Space>& perm, int n, int n_own, const IndexView<Space>& order) {
+  int owned = 0;
+  Kokkos::parallel_reduce(
+      "ksph::dist::count_owned", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int s, int& c) { c += perm(s) < n_own; }, owned);
+  Kokkos::parallel_scan(
+      "ksph::dist::split_owned", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int s, int& before, bool final) {
+        const bool own = perm(s) < n_own;
+        if (final) order(own ? before : owned + (s - before)) = s;
+        before += own;
+      });
+  return owned;
+}
+}  // namespace detail
+
+template <int Dim, class Space>
+class Distribution {
+ public:
+  using Particles = ParticleSet<Dim, Space>;
+  using Records = ParticleRecords<Dim, Space>;
+
+  Distribution(const Comm& comm, const Box<Dim>& box) : comm_(comm), map_(box, comm.size()) {}
+
+  const Comm& comm() const { return comm_; }
+  const DomainMap<Dim, Space>& map() const { return map_; }
+  int owned_count() const { return n_own_; }
+  int ghost_count() const { return n_ghost_; }
+  long global_count(const Particles& ps) const {
+    return comm_.sum(static_cast<long>(has_ghosts_ ? n_own_ : static_cast<int>(ps.size())));
+  }
+  // The owned particles as an active set (after locate(); all of them before add_ghosts).
+  ActiveSet<Space> owned() const {
+    if (!has_ghosts_) return ActiveSet<Space>::all(n_own_);
+    ActiveSet<Space> a;
+    a.list = owned_slots_;
+    a.count = n_own_;
+    return a;
+  }
+
+  // Every rank holds the same particles: cut by their count, keep one's own.
+  void keep_owned(Particles& ps) {
+    const int n = static_cast<int>(ps.size());
+    const auto cell = detail::domain_cells<Dim, Space>(ps.position(), n, map_.grid());
+    auto hc = Kokkos::create_mirror_view(cell);
+    Kokkos::deep_copy(hc, cell);
+    std::vector<long> weights(map_.cells(), 0);
+    for (int i = 0; i < n; ++i) ++weights[hc(i)];
+    map_.cut(weights);
+    std::vector<int> keep;
+    for (int i = 0; i < n; ++i)
+      if (map_.owners()[hc(i)] == comm_.rank()) keep.push_back(i);
+    compact(ps, keep);
+    n_own_ = static_cast<int>(ps.size());
+  }
+
+  // After a drift: particles that left this rank's cells go to their new owners.
+  void migrate(Particles& ps) {
+    const int n = static_cast<int>(ps.size());
+    const auto cell = detail::domain_cells<Dim, Space>(ps.position(), n, map_.grid());
+    auto hc = Kokkos::create_mirror_view(cell);
+    Kokkos::deep_copy(hc, cell);
+    std::vector<std::vector<int>> to(comm_.size());
+    std::vector<int> stay;
+    for (int i = 0; i < n; ++i) {
+      const int r = map_.owners()[hc(i)];
+      (r == comm_.rank() ? stay : to[r]).push_back(i);
+    }
+    std::vector<int> send;
+    std::vector<long> rows_to(comm_.size());
+    for (int r = 0; r < comm_.size(); ++r) {
+      rows_to[r] = static_cast<long>(to[r].size());
+      send.insert(send.end(), to[r].begin(), to[r].end());
+    }
+    RecordBuffer<Space> arrived;
+    const int got = exchange(ps, send, rows_to, arrived, migrated_rows_);
+    compact(ps, stay);
+    const int kept = static_cast<int>(ps.size());
+    ps.resize(kept + got);
+    if (got) Records::unpack(ps, arrived, kept, got);
+    n_own_ = static_cast<int>(ps.size());
+    migrated_ += static_cast<long>(send.size());
+  }
+
+  // Ghosts: every owned particle whose domain cell lies within `width` (per
+  // axis) of another rank's cell goes there; they arrive after the owned ones.
+  void add_ghosts(Particles& ps, double width) {
+    n_own_ = static_cast<int>(ps.size());
+    map_.set_halo_width(width);
+    const auto cell = detail::domain_cells<Dim, Space>(ps.position(), n_own_, map_.grid());
+    auto hc = Kokkos::create_mirror_view(cell);
+    Kokkos::deep_copy(hc, cell);
+    const auto& off = map_.halo_offsets();
+    const auto& ranks = map_.halo_ranks();
+    std::vector<std::vector<int>> to(comm_.size());
+    for (int i = 0; i < n_own_; ++i)
+      for (int k = off[hc(i)]; k < off[hc(i) + 1]; ++k) to[ranks[k]].push_back(i);
+    send_.clear();
+    rows_to_.assign(comm_.size(), 0);
+    for (int r = 0; r < comm_.size(); ++r) {
+      rows_to_[r] = static_cast<long>(to[r].size());
+      send_.insert(send_.end(), to[r].begin(), to[r].end());
+    }
+    RecordBuffer<Space> arrived;
+    n_ghost_ = exchange(ps, send_, rows_to_, arrived, rows_from_);
+    ps.resize(n_own_ + n_ghost_);
+    if (n_ghost_) Records::unpack(ps, arrived, n_own_, n_ghost_);
+    send_idx_ = detail::to_device<Space>(send_, "ksph::dist::send");
+    has_ghosts_ = true;
+    located_ = false;
+    ghost_rows_ += n_ghost_;
+  }
+
+  // After ParticleSet::reorder(perm) (perm(s): the index slot s held before).
+  void locate(const IndexView<Space>& perm) {
+    const int n = n_own_ + n_ghost_;
+    grow(where_, n, "ksph::dist::where");
+    grow(owned_slots_, n, "ksph::dist::owned");
+    grow(send_slots_, static_cast<int>(send_.size()), "ksph::dist::send_slots");
+    grow(ghost_slots_, n_ghost_, "ksph::dist::ghost_slots");
+    detail::invert_permutation<Space>(perm, n, where_);
+    detail::map_through<Space>(where_, send_idx_, 0, static_cast<int>(send_.size()), send_slots_);
+    detail::map_through<Space>(where_, IndexView<Space>(), n_own_, n_ghost_, ghost_slots_);
+    detail::split_owned<Space>(perm, n, n_own_, owned_slots_);
+    located_ = true;
+  }
+
+  // The ghosts take their owners' values of these per-particle Views (1D, after locate()).
+  template <class... Views>
+  void refresh(const Views&... views) {
+    constexpr int cols = sizeof...(Views);
+    const int sent = static_cast<int>(send_.size());
+    RecordBuffer<Space> out(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::refresh_out"),
+                            std::max(1, sent), cols);
+    int col = 0;
+    (detail::pack_column<Space>(views, send_slots_, sent, out, col++), ...);
+    RecordBuffer<Space> in(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::refresh_in"),
+                           std::max(1, n_ghost_), cols);
+    transfer(out, rows_to_, in, rows_from_, cols);
+    col = 0;
+    (detail::unpack_column<Space>(views, ghost_slots_, 0, n_ghost_, in, col++), ...);
+    refreshed_values_ += static_cast<long>(n_ghost_) * cols;
+  }
+
+  // Back to the owned particles, keeping their order.
+  void drop_ghosts(Particles& ps) {
+    if (!has_ghosts_) return;
+    if (located_) ps.reorder(owned_slots_);  // owned slots ascending, then the ghosts'
+    ps.resize(n_own_);
+    n_ghost_ = 0;
+    has_ghosts_ = located_ = false;
+  }
+
+  // Totals over the run on this rank: particles sent away, ghost rows received, ghost values refreshed.
+  long migrated() const { return migrated_; }
+  long ghost_rows() const { return ghost_rows_; }
+  long refreshed_values() const { return refreshed_values_; }
+
+ private:
+  static void grow(IndexView<Space>& v, int n, const char* name) {
+    if (static_cast<int>(v.extent(0)) < std::max(1, n))
+      v = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
+                           std::max(1, n));
+  }
+
+  // Particles idx (rows_to[r] for rank r, in rank order) as records -> the records
+  // other ranks sent here (returns how many).
+  int exchange(const Particles& ps, const std::vector<int>& idx, const std::vector<long>& rows_to,
+               RecordBuffer<Space>& in, std::vector<long>& rows_from) {
+    comm_.exchange_counts(rows_to, rows_from);
+    long got = 0;
+    for (long c : rows_from) got += c;
+    const int cols = Records::columns(ps);
+    RecordBuffer<Space> out(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::records_out"),
+                            std::max<std::size_t>(1, idx.size()), cols);
+    if (!idx.empty())
+      Records::pack(ps, detail::to_device<Space>(idx, "ksph::dist::pack"), static_cast<int>(idx.size()), out);
+    in = RecordBuffer<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::records_in"),
+                             std::max<long>(1, got), cols);
+    transfer(out, rows_to, in, rows_from, cols);
+    return static_cast<int>(got);
+  }
+
+  void transfer(const RecordBuffer<Space>& out, const std::vector<long>& rows_to,
+                const RecordBuffer<Space>& in, const std::vector<long>& rows_from, int cols) const {
+    auto ho = Kokkos::create_mirror_view(out);
+    Kokkos::deep_copy(ho, out);
+    auto hi = Kokkos::create_mirror_view(in);
+    std::vector<long> to(rows_to), from(rows_from);
+    for (auto& c : to) c *= cols;
+    for (auto& c : from) c *= cols;
+    comm_.alltoallv(ho.data(), to, hi.data(), from);
+    Kokkos::deep_copy(in, hi);
+  }
+
+  // Keeps particles keep[0..] (ascending) as 0..k-1.
+  void compact(Particles& ps, const std::vector<int>& keep) {
+    const int n = static_cast<int>(ps.size());
+    std::vector<char> kept(n, 0);
+    std::vector<int> order(keep);
+    for (int i : keep) kept[i] = 1;
+    for (int i = 0; i < n; ++i)
+      if (!kept[i]) order.push_back(i);
+    if (static_cast<int>(keep.size()) < n) ps.reorder(detail::to_device<Space>(order, "ksph::dist::compact"));
+    ps.resize(keep.size());
+  }
+
+  const Comm& comm_;
+  DomainMap<Dim, Space> map_;
+  int n_own_ = 0, n_ghost_ = 0;
+  bool has_ghosts_ = false, located_ = false;
+  std::vector<int> send_;
+  std::vector<long> rows_to_, rows_from_, migrated_rows_;
+  IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_;
+  long migrated_ = 0, ghost_rows_ = 0, refreshed_values_ = 0;
+};
+
+}  // namespace ksph

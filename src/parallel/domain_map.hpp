@@ -1,0 +1,149 @@
+#pragma once
+// Which rank owns which part of the box: a fixed grid of domain cells (2^b per
+// axis) ordered along a Morton curve and cut into contiguous pieces of equal
+// particle count, so each rank holds a compact region and a cut moves only a
+// few cells. Also, per domain cell, the other ranks whose cells lie within a
+// halo width W of it (per axis, minimum image on periodic axes): a particle
+// in the cell is sent to each of them as a ghost.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <stdexcept>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/kokkos_compat.hpp"
+#include "core/types.hpp"
+
+namespace ksph {
+
+// Domain cell of a point (trivially copyable; kernels capture it).
+template <int Dim>
+struct DomainGrid {
+  double lo[Dim], inv_width[Dim];
+  int n;  // cells per axis
+  KOKKOS_INLINE_FUNCTION int cell(const double (&x)[Dim]) const {
+    int idx = 0;
+    for (int d = Dim - 1; d >= 0; --d) {
+      int c = static_cast<int>(math::floor((x[d] - lo[d]) * inv_width[d]));
+      c = c < 0 ? 0 : (c >= n ? n - 1 : c);
+      idx = idx * n + c;
+    }
+    return idx;
+  }
+};
+
+template <int Dim, class Space>
+class DomainMap {
+ public:
+  DomainMap() = default;
+  DomainMap(const Box<Dim>& box, int ranks) : box_(box), ranks_(ranks) {
+    // at least 64 domain cells per rank: a cut falls within 1/64 of a rank's share
+    int bits = 1;
+    while (std::pow(2.0, bits * Dim) < 64.0 * ranks && bits < 20 / Dim + 1) ++bits;
+    grid_.n = 1 << bits;
+    for (int d = 0; d < Dim; ++d) {
+      grid_.lo[d] = box.lo[d];
+      grid_.inv_width[d] = grid_.n / box.extent[d];
+    }
+    cells_ = 1;
+    for (int d = 0; d < Dim; ++d) cells_ *= grid_.n;
+    morton_.resize(cells_);
+    for (int c = 0; c < cells_; ++c) morton_[c] = c;
+    std::sort(morton_.begin(), morton_.end(), [&](int a, int b) { return key(a) < key(b); });
+    owner_host_.assign(cells_, 0);
+    owner_ = IndexView<Space>("ksph::domain::owner", cells_);
+  }
+
+  const DomainGrid<Dim>& grid() const { return grid_; }
+  int cells() const { return cells_; }
+  int ranks() const { return ranks_; }
+  const std::vector<int>& owners() const { return owner_host_; }
+  IndexView<Space> owner_view() const { return owner_; }
+
+  // Cuts the Morton order into `ranks` pieces of about equal weight
+  // (weights[c]: the particles, or the cost, of domain cell c, summed over ranks).
+  void cut(const std::vector<long>& weights) {
+    long total = 0;
+    for (long w : weights) total += w;
+    long before = 0;
+    for (int k = 0; k < cells_; ++k) {
+      const int c = morton_[k];
+      // a cell goes to the rank whose share holds its middle
+      const double mid = static_cast<double>(before) + 0.5 * static_cast<double>(weights[c]);
+      int r = total > 0 ? static_cast<int>(mid * ranks_ / static_cast<double>(total))
+                        : static_cast<int>(static_cast<long>(k) * ranks_ / cells_);
+      owner_host_[c] = std::min(ranks_ - 1, std::max(0, r));
+      before += weights[c];
+    }
+    auto h = Kokkos::create_mirror_view(owner_);
+    for (int c = 0; c < cells_; ++c) h(c) = owner_host_[c];
+    Kokkos::deep_copy(owner_, h);
+    halo_width_ = -1.0;
+  }
+
+  // For each domain cell, the ranks other than its owner with a cell within
+  // width w along every axis (recomputed only when w changes).
+  void set_halo_width(double w) {
+    if (w == halo_width_) return;
+    halo_width_ = w;
+    std::vector<int> offsets(cells_ + 1, 0), list;
+    int reach[Dim];
+    for (int d = 0; d < Dim; ++d) {
+      const double cw = box_.extent[d] / grid_.n;
+      reach[d] = std::min(grid_.n, static_cast<int>(std::floor(w / cw)) + 1);
+    }
+    for (int c = 0; c < cells_; ++c) {
+      int cc[Dim];
+      int rest = c;
+      for (int d = 0; d < Dim; ++d) cc[d] = rest % grid_.n, rest /= grid_.n;
+      std::set<int> near;
+      int o[Dim];
+      for (int d = 0; d < Dim; ++d) o[d] = -reach[d];
+      for (;;) {
+        bool inside = true;
+        int idx = 0;
+        for (int d = Dim - 1; d >= 0; --d) {
+          int q = cc[d] + o[d];
+          if (box_.periodic[d])
+            q = ((q % grid_.n) + grid_.n) % grid_.n;
+          else if (q < 0 || q >= grid_.n)
+            inside = false;
+          idx = idx * grid_.n + q;
+        }
+        if (inside && owner_host_[idx] != owner_host_[c]) near.insert(owner_host_[idx]);
+        int d = 0;
+        while (d < Dim && ++o[d] > reach[d]) o[d] = -reach[d], ++d;
+        if (d == Dim) break;
+      }
+      list.insert(list.end(), near.begin(), near.end());
+      offsets[c + 1] = static_cast<int>(list.size());
+    }
+    halo_offsets_ = offsets;
+    halo_ranks_ = list;
+  }
+  double halo_width() const { return halo_width_; }
+  // ranks (ascending) that take the particles of domain cell c as ghosts
+  const std::vector<int>& halo_offsets() const { return halo_offsets_; }
+  const std::vector<int>& halo_ranks() const { return halo_ranks_; }
+
+ private:
+  std::uint64_t key(int c) const {
+    int cc[Dim];
+    for (int d = 0; d < Dim; ++d) cc[d] = c % grid_.n, c /= grid_.n;
+    std::uint64_t k = 0;
+    for (int b = 20; b >= 0; --b)
+      for (int d = Dim - 1; d >= 0; --d) k = (k << 1) | ((cc[d] >> b) & 1);
+    return k;
+  }
+
+  Box<Dim> box_{};
+  int ranks_ = 1, cells_ = 1;
+  DomainGrid<Dim> grid_{};
+  std::vector<int> morton_, owner_host_, halo_offsets_, halo_ranks_;
+  IndexView<Space> owner_;
+  double halo_width_ = -1.0;
+};
+
+}  // namespace ksph

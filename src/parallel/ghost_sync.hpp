@@ -1,0 +1,60 @@
+#pragma once
+// The ghost refreshes of a force evaluation on several ranks (the Ghosts of
+// sim/force_recipe.hpp): after each phase whose results a later phase reads
+// from neighbours, the ghosts take their owners' new values. Per-particle
+// steps that need no neighbour (EOS, force factors) run on the ghosts too,
+// from the same inputs, so they need no message.
+//   density       rho, h, Omega, div v, curl v, neighbour count
+//   IAD           C and its validity weight (2D/3D IAD runs)
+//   switch        alpha and d alpha / dt (time-dependent viscosity switches)
+//   conductivity  alpha_D (the SPHENIX conductivity switch)
+// After the density pass it also checks that no owned particle's support
+// outgrew the halo (then the caller widens it and evaluates again).
+#include "parallel/distribution.hpp"
+#include "physics/iad.hpp"
+
+namespace ksph {
+
+template <int Dim, class Space>
+struct GhostSync {
+  Distribution<Dim, Space>* dist;
+  double support;     // kernel radius in units of h
+  double halo_width;  // the width the ghosts were gathered for
+  double cell_width;  // the cell grid's width (a neighbour window spans up to one more)
+  double* needed;     // out: the width the density pass's h needs
+
+  bool density_done(const ParticleSet<Dim, Space>& ps) const {
+    const auto h = ps.scalar(Scalar::SmoothingLength);
+    const auto own = dist->owned();
+    double hmax = 0.0;
+    Kokkos::parallel_reduce(
+        "ksph::ghosts::hmax", Kokkos::RangePolicy<Space>(0, own.count),
+        KOKKOS_LAMBDA(int k, double& m) { m = math::max(m, static_cast<double>(h(own(k)))); },
+        Kokkos::Max<double>(hmax));
+    *needed = support * dist->comm().max(hmax) + cell_width;
+    if (*needed > halo_width) return false;
+    refresh_if(ps, {Scalar::Density, Scalar::SmoothingLength, Scalar::Omega, Scalar::DivV, Scalar::CurlV,
+                    Scalar::NeighborCount});
+    return true;
+  }
+  void iad_done(const ParticleSet<Dim, Space>&, const IadMatrices<Dim, Space>& m) const {
+    for (int k = 0; k < Dim * Dim; ++k) dist->refresh(Kokkos::subview(m.C, Kokkos::ALL, k));
+    dist->refresh(m.ok);
+  }
+  void switch_done(const ParticleSet<Dim, Space>& ps) const {
+    refresh_if(ps, {Scalar::ViscosityAlpha, Scalar::AlphaRate});
+  }
+  void conductivity_done(const ParticleSet<Dim, Space>& ps) const {
+    refresh_if(ps, {Scalar::DiffusionAlpha});
+  }
+  bool all_owned_active() const { return true; }
+  static double global_max(double v) { return Comm::world().max(v); }
+
+ private:
+  void refresh_if(const ParticleSet<Dim, Space>& ps, std::initializer_list<Scalar> fields) const {
+    for (Scalar f : fields)
+      if (ps.has(f)) dist->refresh(ps.scalar(f));
+  }
+};
+
+}  // namespace ksph

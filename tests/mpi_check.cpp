@@ -1,0 +1,201 @@
+// One distributed run for tests/test_mpi.py: `mpirun -np R mpi_check CASE OUT`
+// steps CASE on R ranks and writes, from rank 0, every particle's state in id
+// order (binary doubles: id, x, v, thermal variable, rho, h, alpha, neighbour
+// count) plus the run's totals, so the driver can compare R = 1, 2, 3 bit for
+// bit. CASE "neighbours" instead checks the first density pass's neighbour
+// counts against a brute-force count over every pair and fails on a mismatch.
+#include <Kokkos_Core.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+
+#include "core/kokkos_args.hpp"
+#include "parallel/gather.hpp"
+#include "scene/shock_tube.hpp"
+#include "scene/uniform_box.hpp"
+#include "sim/host_copy.hpp"
+#include "sim/simulation.hpp"
+
+using namespace ksph;
+
+namespace {
+
+template <int Dim>
+void jitter_velocities(InitialConditions<Dim>& ic, double sigma, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> N(0.0, sigma);
+  for (auto& v : ic.v)
+    for (auto& c : v) c = N(rng);
+}
+
+// Rank 0 writes the gathered state in id order; returns the particle count.
+template <class Sim>
+long write_state(const Sim& sim, const std::string& out, int steps) {
+  const Comm& comm = Comm::world();
+  const auto all = gather_on_root(comm, sim.particles());
+  const auto d = sim.diagnostics();
+  if (!comm.root()) return 0;
+  constexpr int Dim = Sim::Particles::dim;
+  const auto ids = host_ids(all);
+  std::vector<std::vector<double>> cols;
+  for (int k = 0; k < Dim; ++k) cols.push_back(host_component(all, Vector::Position, k));
+  for (int k = 0; k < Dim; ++k) cols.push_back(host_component(all, Vector::Velocity, k));
+  for (Scalar f : {Scalar::InternalEnergy, Scalar::Entropy, Scalar::Density, Scalar::SmoothingLength,
+                   Scalar::ViscosityAlpha, Scalar::DiffusionAlpha, Scalar::NeighborCount})
+    if (all.has(f)) cols.push_back(host_scalar(all, f));
+  std::map<ParticleId, std::size_t> order;
+  for (std::size_t i = 0; i < ids.size(); ++i) order[ids[i]] = i;
+  if (order.size() != ids.size()) {
+    std::fprintf(stderr, "mpi_check: %zu particles but %zu distinct ids\n", ids.size(), order.size());
+    std::exit(1);
+  }
+  std::ofstream f(out, std::ios::binary);
+  const double head[] = {static_cast<double>(ids.size()),
+                         static_cast<double>(cols.size() + 1),
+                         d.mass,
+                         d.total(),
+                         d.momentum[0],
+                         d.momentum[1],
+                         d.momentum[2],
+                         static_cast<double>(steps)};
+  f.write(reinterpret_cast<const char*>(head), sizeof head);
+  for (const auto& [id, i] : order) {
+    const double idd = static_cast<double>(id);
+    f.write(reinterpret_cast<const char*>(&idd), 8);
+    for (const auto& c : cols) f.write(reinterpret_cast<const char*>(&c[i]), 8);
+  }
+  std::printf("ranks=%d particles=%zu steps=%d t=%.6g mass=%.17g energy=%.17g\n", comm.size(), ids.size(),
+              steps, sim.time(), d.mass, d.total());
+  return static_cast<long>(ids.size());
+}
+
+template <int Dim, class K>
+int run(const InitialConditions<Dim>& ic, const PhysicsOptions& o, int steps, const std::string& out) {
+  Simulation<Dim, K> sim(ic, o);
+  if (const char* e = std::getenv("MPI_CHECK_STEPS")) steps = std::atoi(e);  // to find where runs part
+  for (int s = 0; s < steps; ++s) sim.step(sim.stable_dt());
+  write_state(sim, out, steps);
+  if (const auto* d = sim.distribution())
+    std::printf("rank %d: %d owned, %ld migrated, %ld ghost rows, %ld halo retries\n", Comm::world().rank(),
+                d->owned_count(), d->migrated(), d->ghost_rows(), sim.halo_retries());
+  return 0;
+}
+
+// Neighbour counts of the first density pass against brute force (periodic box, jittered, adaptive h).
+int neighbours(const std::string& out) {
+  Box<3> b;
+  b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
+  auto ic = make_uniform_box<3>(b, 14, 1.0, 1.0, Placement::Jittered, 0.4, 5, 1.3);
+  PhysicsOptions o;
+  using K = WendlandC4<3>;
+  Simulation<3, K> sim(ic, o);
+  const Comm& comm = Comm::world();
+  const auto all = gather_on_root(comm, sim.particles());
+  if (!comm.root()) return 0;
+  const auto x = host_component(all, Vector::Position, 0), y = host_component(all, Vector::Position, 1),
+             z = host_component(all, Vector::Position, 2), h = host_scalar(all, Scalar::SmoothingLength),
+             nnb = host_scalar(all, Scalar::NeighborCount);
+  const std::size_t n = x.size();
+  long bad = 0;
+  auto wrap = [](double d) { return d - std::floor(d + 0.5); };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double R = K::radius * h[i];
+    long c = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double dx = wrap(x[i] - x[j]), dy = wrap(y[i] - y[j]), dz = wrap(z[i] - z[j]);
+      c += j != i && dx * dx + dy * dy + dz * dz < R * R;  // the count leaves out i itself
+    }
+    if (c != std::lround(nnb[i])) {
+      if (bad < 5)
+        std::fprintf(stderr, "particle %zu: %ld neighbours by brute force, %g found\n", i, c, nnb[i]);
+      ++bad;
+    }
+  }
+  std::printf("ranks=%d particles=%zu neighbour counts checked, %ld wrong\n", comm.size(), n, bad);
+  std::ofstream(out) << bad << "\n";
+  return bad == 0 && n == ic.size() ? 0 : 1;
+}
+
+int run_case(const std::string& name, const std::string& out) {
+  PhysicsOptions o;
+  if (name == "neighbours") return neighbours(out);
+  if (name == "sod1d") {  // walls at both ends
+    ShockTubeSetup s;
+    s.n_left = 200;
+    auto ic = make_shock_tube<1>(s);
+    return run<1, CubicSpline<1>>(ic, o, 60, out);
+  }
+  if (name == "shear2d") {  // periodic in x, walls in y, Balsara, Morris-Monaghan alpha
+    Box<2> b;
+    b.lo = {0, 0}, b.extent = {1, 1}, b.periodic = {true, false}, b.wall = {false, true};
+    auto ic = make_uniform_box<2>(b, 40, 1.0, 1.0, Placement::Jittered, 0.4, 3, 1.5);
+    jitter_velocities<2>(ic, 0.05, 1);
+    for (std::size_t i = 0; i < ic.size(); ++i) ic.v[i][0] += 0.5 * std::sin(2 * M_PI * ic.x[i][1]);
+    o.balsara = true;
+    return run<2, WendlandC4<2>>(ic, o, 30, out);
+  }
+  if (name == "iad2d") {  // periodic, IAD gradients, SPHENIX conductivity switch
+    Box<2> b;
+    b.lo = {0, 0}, b.extent = {1, 1}, b.periodic = {true, true};
+    auto ic = make_uniform_box<2>(b, 36, 1.0, 1.0, Placement::Jittered, 0.3, 4, 1.5);
+    jitter_velocities<2>(ic, 0.3, 2);
+    o.gradient = Gradient::IAD;
+    o.conductivity_switch = ConductivitySwitch::Sphenix;
+    return run<2, WendlandC4<2>>(ic, o, 25, out);
+  }
+  if (name == "sedov3d") {  // periodic box, energy in the centre (global steps)
+    Box<3> b;
+    b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
+    auto ic = make_uniform_box<3>(b, 16, 1.0, 1e-5, Placement::Lattice, 0.0, 1, 1.2348);
+    double mass_hot = 0.0;
+    for (std::size_t i = 0; i < ic.size(); ++i) {
+      double r2 = 0;
+      for (int d = 0; d < 3; ++d) r2 += (ic.x[i][d] - 0.5) * (ic.x[i][d] - 0.5);
+      if (r2 < 0.1 * 0.1) mass_hot += ic.m[i];
+    }
+    for (std::size_t i = 0; i < ic.size(); ++i) {
+      double r2 = 0;
+      for (int d = 0; d < 3; ++d) r2 += (ic.x[i][d] - 0.5) * (ic.x[i][d] - 0.5);
+      if (r2 < 0.1 * 0.1) ic.P[i] = (5.0 / 3.0 - 1.0) * 1.0 / mass_hot * ic.rho[i];
+    }
+    o.kernel = KernelType::Cubic;
+    o.eta = 1.2348;
+    o.conductivity_switch = ConductivitySwitch::Sphenix;
+    return run<3, CubicSpline<3>>(ic, o, 30, out);
+  }
+  if (name == "clump1d") {  // every particle in one domain cell: the other ranks hold none
+    Box<1> b;
+    b.lo = {0.0}, b.extent = {1.0}, b.wall = {true};
+    InitialConditions<1> ic{b};
+    const int n = 40;
+    const double dx = 1e-3 / n;
+    for (int i = 0; i < n; ++i)
+      ic.add({0.3 + (i + 0.5) * dx}, {0.1 * std::sin(i)}, 1.0 * dx, 1.0, 1.0, 1.5 * dx);
+    return run<1, CubicSpline<1>>(ic, o, 20, out);
+  }
+  std::fprintf(stderr, "mpi_check: unknown case '%s'\n", name.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CommSession mpi(argc, argv);
+  KokkosArgs args(argc, argv);
+  Kokkos::ScopeGuard guard(args.argc(), args.argv());
+  if (args.argc() != 3) {
+    std::fprintf(stderr, "usage: mpi_check CASE OUT\n");
+    return 2;
+  }
+  try {
+    return run_case(args.argv()[1], args.argv()[2]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mpi_check: rank %d: %s\n", Comm::world().rank(), e.what());
+    Comm::world().abort(1);
+  }
+}

@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""ksph under mpirun: `test_mpi_cli.py KSPH INPUTS MPIEXEC [TEST]`.
+
+Every shipped scene (global steps, small sizes) gives bit for bit the same
+particles on 2 ranks as on 1 (matched by id: rank 0 writes the ranks'
+particles in rank order); a restart continues on another rank count to the
+same final state; a bad state or a failed write stops every rank with one
+message and a non-zero exit; individual time steps are refused with exit 2.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+from cli_harness import expect, main
+from shipped_scenes import SMALL
+
+KSPH, INPUTS, MPIEXEC = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3]
+ONLY = sys.argv[4] if len(sys.argv) > 4 else None
+GLOBAL = ["--set", "physics.time_steps=global"]
+
+
+def ksph(ranks, *args, env=None, cwd=None):
+    e = dict(os.environ, OMP_PROC_BIND="false", OMPI_MCA_mpi_yield_when_idle="1", **(env or {}))
+    cmd = [MPIEXEC, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(ranks), KSPH,
+           *args, "--kokkos-threads=1"]
+    return subprocess.run(cmd, cwd=cwd, env=e, capture_output=True, text=True, timeout=300)
+
+
+def by_id(path):
+    with h5py.File(path, "r") as f:
+        g = f["PartType0"]
+        order = np.argsort(g["ParticleIDs"][:], kind="stable")
+        return {k: g[k][:][order] for k in g.keys()}, float(f["Header"].attrs["Time"])
+
+
+def expect_same_particles(a, b, what):
+    da, ta = by_id(a)
+    db, tb = by_id(b)
+    expect(ta == tb, f"{what}: same time {ta} vs {tb}")
+    expect(set(da) == set(db), f"{what}: same datasets")
+    for k in da:
+        if k in db:
+            same = da[k].shape == db[k].shape and np.array_equal(da[k].view(np.uint8), db[k].view(np.uint8))
+            expect(same, f"{what}: {k} bitwise equal")
+
+
+def last_snapshot(folder):
+    return os.path.join(folder, sorted(f for f in os.listdir(folder) if f.startswith("snapshot_"))[-1])
+
+
+def test_every_shipped_scene_matches_one_rank(tmp):
+    for f, small in sorted(SMALL.items()):
+        scene = os.path.join(INPUTS, f)
+        outs = {}
+        for r in (1, 2):
+            outs[r] = os.path.join(tmp, f"{f}.np{r}")
+            p = ksph(r, "run", scene, "--out", outs[r], *small, *GLOBAL, cwd=tmp)
+            expect(p.returncode == 0, f"{f} on {r} ranks: rc {p.returncode}: {p.stderr[-800:]}")
+        if all(os.path.exists(os.path.join(o, "summary.json")) for o in outs.values()):
+            expect_same_particles(last_snapshot(outs[1]), last_snapshot(outs[2]), f"{f}: 2 ranks vs 1")
+            s1 = json.load(open(os.path.join(outs[1], "summary.json")))
+            s2 = json.load(open(os.path.join(outs[2], "summary.json")))
+            expect(s2["ranks"] == 2 and s1["ranks"] == 1, f"{f}: summary.json names the ranks")
+            expect(s2["particles"] == s1["particles"], f"{f}: summary.json counts every rank's particles")
+            for k in ("mass_final", "energy_final"):
+                a, b = s1["conservation"][k], s2["conservation"][k]
+                expect(abs(a - b) <= 1e-12 * max(1.0, abs(a)), f"{f}: {k} {b} on 2 ranks vs {a} on 1")
+            e1, e2 = s1.get("errors", {}), s2.get("errors", {})
+            for k in e1:
+                expect(e1[k] == e2.get(k), f"{f}: error {k} {e2.get(k)} on 2 ranks vs {e1[k]} on 1")
+    print(f"{len(SMALL)} scenes: 2 ranks gave the particles of 1 rank")
+
+
+def test_three_ranks_and_restart_on_other_rank_counts(tmp):
+    scene = os.path.join(INPUTS, "sod_2d.toml")
+    args = ["--set", "time.snapshots=6", "--set", "initial.n_left=40", *GLOBAL]
+    runs = {}
+    for r in (1, 3):
+        runs[r] = os.path.join(tmp, f"np{r}")
+        p = ksph(r, "run", scene, "--out", runs[r], *args, cwd=tmp)
+        expect(p.returncode == 0, f"sod_2d on {r} ranks: {p.stderr[-800:]}")
+    final1 = os.path.join(runs[1], "snapshot_0006.h5")
+    expect_same_particles(final1, os.path.join(runs[3], "snapshot_0006.h5"), "sod_2d: 3 ranks vs 1")
+    for src, dst in ((3, 2), (1, 3), (3, 1)):
+        mid = os.path.join(tmp, f"restart_{src}_to_{dst}")
+        os.makedirs(mid)
+        for j in range(4):
+            shutil.copy(os.path.join(runs[src], f"snapshot_{j:04d}.h5"), mid)
+        shutil.copy(os.path.join(runs[src], "diagnostics.csv"), mid)
+        p = ksph(dst, "run", "--restart", os.path.join(mid, "snapshot_0003.h5"), cwd=tmp)
+        expect(p.returncode == 0, f"restart {src} -> {dst} ranks: {p.stderr[-800:]}")
+        if p.returncode == 0:
+            expect_same_particles(final1, os.path.join(mid, "snapshot_0006.h5"),
+                                  f"written on {src} ranks, restarted on {dst}")
+
+
+def test_a_bad_state_stops_every_rank(tmp):
+    out = os.path.join(tmp, "nan")
+    p = ksph(2, "run", os.path.join(INPUTS, "sod_1d.toml"), "--out", out, env={"KSPH_INJECT_NAN": "40"}, cwd=tmp)
+    expect(p.returncode == 1, f"exit 1 on a NaN (got {p.returncode}): {p.stderr[-600:]}")
+    errors = [l for l in p.stderr.splitlines() if l.startswith("ksph: error:")]
+    expect(len(errors) == 1, f"one error line from all ranks, got {len(errors)}: {errors}")
+    expect(errors and "Density" in errors[0] and "last good state" in errors[0],
+           f"the message names the field and the last good state: {errors}")
+    summary = os.path.join(out, "summary.json")
+    expect(os.path.exists(summary), "summary.json written")
+    s = json.load(open(summary)) if os.path.exists(summary) else {"status": None, "ranks": None}
+    expect(s["status"] == "failed" and s["ranks"] == 2, f"summary.json marks the 2-rank run failed: {s['status']}")
+
+
+def test_a_failed_write_stops_every_rank(tmp):
+    out = os.path.join(tmp, "full")
+    p = ksph(2, "run", os.path.join(INPUTS, "sod_1d.toml"), "--out", out, env={"KSPH_FAIL_WRITE": "snapshot:3"},
+             cwd=tmp)
+    expect(p.returncode != 0, f"a failed write fails the run (rc {p.returncode})")
+    errors = [l for l in p.stderr.splitlines() if l.startswith("ksph: error:")]
+    expect(len(errors) == 1 and "No space left" in errors[0], f"one error line naming the cause: {errors}")
+    expect(not os.path.exists(os.path.join(out, "snapshot_0002.h5")) and
+           os.path.exists(os.path.join(out, "snapshot_0001.h5")), "the snapshots before the failure stay")
+
+
+def test_individual_steps_are_refused(tmp):
+    p = ksph(2, "run", os.path.join(INPUTS, "sedov_blast_3d.toml"), "--out", os.path.join(tmp, "s"), cwd=tmp)
+    expect(p.returncode == 2, f"exit 2 (got {p.returncode})")
+    errors = [l for l in p.stderr.splitlines() if l.startswith("ksph: error:")]
+    expect(len(errors) == 1 and "physics.time_steps=global" in errors[0], f"one line saying what to do: {errors}")
+    expect(not os.path.exists(os.path.join(tmp, "s", "snapshot_0000.h5")), "nothing written")
+
+
+if __name__ == "__main__":
+    main([test_every_shipped_scene_matches_one_rank, test_three_ranks_and_restart_on_other_rank_counts,
+          test_a_bad_state_stops_every_rank, test_a_failed_write_stops_every_rank,
+          test_individual_steps_are_refused], ONLY)
