@@ -60,37 +60,18 @@ if [ -n "${SWIFT_SPHENIX:-}" ]; then
     mkdir -p "$d"
     "$bin/ksph" run "$root/inputs/sedov_blast_3d.toml" --set initial.n="$n" --write-initial "$d/ksph_ic.h5" \
       2>/dev/null
-    $py - "$d/ksph_ic.h5" "$d/sedov.hdf5" <<'PY'
+    $py - "$d/ksph_ic.h5" "$d/sedov.hdf5" "$root/tests" <<'PY'
 import sys
-import h5py, numpy as np
-src, dst = sys.argv[1:3]
+import h5py
+src, dst, tests = sys.argv[1:4]
+sys.path.insert(0, tests)
+from make_swift_ics import write  # SWIFT's layout (one writer for every script)
 with h5py.File(src, "r") as f:
     lo = f["Header"].attrs["BoxLowerCorner"]
     p = f["PartType0"]
     x = p["Coordinates"][:] - lo          # SWIFT's box starts at 0
     v, m, h, u = p["Velocities"][:], p["Masses"][:], p["SmoothingLength"][:], p["InternalEnergy"][:]
-N = len(m)
-with h5py.File(dst, "w") as f:
-    g = f.create_group("Header")
-    g.attrs["BoxSize"] = 1.0
-    g.attrs["NumPart_Total"] = [N, 0, 0, 0, 0, 0]
-    g.attrs["NumPart_Total_HighWord"] = [0] * 6
-    g.attrs["NumPart_ThisFile"] = [N, 0, 0, 0, 0, 0]
-    g.attrs["Time"] = 0.0
-    g.attrs["NumFilesPerSnapshot"] = 1
-    g.attrs["MassTable"] = [0.0] * 6
-    g.attrs["Flag_Entropy_ICs"] = 0
-    g.attrs["Dimension"] = 3
-    un = f.create_group("Units")
-    for k, key in [("length", "U_L"), ("mass", "U_M"), ("time", "U_t"), ("current", "U_I"), ("temperature", "U_T")]:
-        un.attrs[f"Unit {k} in cgs ({key})"] = 1.0
-    q = f.create_group("PartType0")
-    q["Coordinates"] = x
-    q["Velocities"] = v.astype("f")
-    q["Masses"] = m.astype("f")
-    q["SmoothingLength"] = h.astype("f")   # a first guess: SWIFT solves h as ksph does
-    q["InternalEnergy"] = u.astype("f")
-    q["ParticleIDs"] = np.arange(1, N + 1, dtype="u8")
+write(dst, x, v, m, h, u, [1.0], 3)      # h: a first guess, SWIFT solves h as ksph does
 PY
     cat >"$d/sedov.yml" <<'YML'
 InternalUnitSystem:

@@ -12,6 +12,9 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
+from make_swift_ics import write as write_swift_ics  # noqa: E402  (SWIFT's layout, one writer)
+
 
 def peak_rss_kb(cmd, **kw):
     """Runs cmd under GNU time's %M; returns (completed process, peak RSS in KiB)."""
@@ -21,8 +24,6 @@ def peak_rss_kb(cmd, **kw):
 
 
 def swift(binary, scheme, n, threads, work):
-    import h5py
-
     d = os.path.join(work, f"swift_{scheme}_{n}")
     os.makedirs(d, exist_ok=True)
     N = n**3
@@ -32,28 +33,8 @@ def swift(binary, scheme, n, threads, work):
     idx = np.arange(N)
     lattice = np.stack([idx % n, (idx // n) % n, idx // (n * n)], axis=1).astype(float)
     x = (lattice + 0.5 + 0.2 * (rng.random((N, 3)) - 0.5)) / n
-    with h5py.File(os.path.join(d, "box.hdf5"), "w") as f:
-        h = f.create_group("Header")
-        h.attrs["BoxSize"] = 1.0
-        h.attrs["NumPart_Total"] = [N, 0, 0, 0, 0, 0]
-        h.attrs["NumPart_Total_HighWord"] = [0] * 6
-        h.attrs["NumPart_ThisFile"] = [N, 0, 0, 0, 0, 0]
-        h.attrs["Time"] = 0.0
-        h.attrs["NumFilesPerSnapshot"] = 1
-        h.attrs["MassTable"] = [0.0] * 6
-        h.attrs["Flag_Entropy_ICs"] = 0
-        h.attrs["Dimension"] = 3
-        u = f.create_group("Units")
-        for k in ["length", "mass", "time", "current", "temperature"]:
-            key = {"length": "U_L", "mass": "U_M", "time": "U_t", "current": "U_I", "temperature": "U_T"}[k]
-            u.attrs[f"Unit {k} in cgs ({key})"] = 1.0
-        g = f.create_group("PartType0")
-        g.create_dataset("Coordinates", data=x)
-        g.create_dataset("Velocities", data=np.zeros((N, 3), "f"))
-        g.create_dataset("Masses", data=np.full(N, rho / N, "f"))
-        g.create_dataset("SmoothingLength", data=np.full(N, 1.5771 / n, "f"))
-        g.create_dataset("InternalEnergy", data=np.full(N, P / ((gamma - 1) * rho), "f"))
-        g.create_dataset("ParticleIDs", data=np.arange(1, N + 1, dtype="u8"))
+    write_swift_ics(os.path.join(d, "box.hdf5"), x, np.zeros((N, 3)), np.full(N, rho / N), np.full(N, 1.5771 / n),
+                    np.full(N, P / ((gamma - 1) * rho)), [1.0], 3)
     with open(os.path.join(d, "box.yml"), "w") as f:
         f.write("""InternalUnitSystem:
   UnitMass_in_cgs: 1

@@ -105,7 +105,7 @@ set_tests_properties(switches.what_each_switch_does PROPERTIES LABELS "fast" TIM
 if(KSPH_ENABLE_MPI)
   add_executable(mpi_check mpi_check.cpp)
   target_link_libraries(mpi_check PRIVATE ksph_core)
-  foreach(case neighbours sod1d shear2d iad2d sedov3d clump1d)
+  foreach(case neighbours sod1d sod1d_steps shear2d iad2d sedov3d sedov3d_steps flow1d clump1d)
     add_test(NAME mpi.${case} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.py
                                       $<TARGET_FILE:mpi_check> ${MPIEXEC_EXECUTABLE} ${case})
     set_tests_properties(mpi.${case} PROPERTIES LABELS "fast" TIMEOUT 600 ENVIRONMENT "OMP_PROC_BIND=false")
@@ -113,7 +113,8 @@ if(KSPH_ENABLE_MPI)
 endif()
 if(KSPH_ENABLE_MPI)
   foreach(t test_every_shipped_scene_matches_one_rank test_three_ranks_and_restart_on_other_rank_counts
-            test_a_bad_state_stops_every_rank test_a_failed_write_stops_every_rank test_individual_steps_are_refused)
+            test_a_bad_state_stops_every_rank test_a_failed_write_stops_every_rank
+            test_individual_steps_restart_on_other_rank_counts)
     add_test(NAME mpi.cli.${t} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_cli.py $<TARGET_FILE:ksph>
                                        ${CMAKE_SOURCE_DIR}/inputs ${MPIEXEC_EXECUTABLE} ${t})
     set_tests_properties(mpi.cli.${t} PROPERTIES LABELS "fast" TIMEOUT 900)

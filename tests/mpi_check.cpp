@@ -74,15 +74,33 @@ long write_state(const Sim& sim, const std::string& out, int steps) {
   return static_cast<long>(ids.size());
 }
 
+// steps global steps, or (individual steps) to time t_end.
 template <int Dim, class K>
-int run(const InitialConditions<Dim>& ic, const PhysicsOptions& o, int steps, const std::string& out) {
+int run(const InitialConditions<Dim>& ic, const PhysicsOptions& o, int steps, const std::string& out,
+        bool need_recut = false, double t_end = 0.0) {
   Simulation<Dim, K> sim(ic, o);
   if (const char* e = std::getenv("MPI_CHECK_STEPS")) steps = std::atoi(e);  // to find where runs part
-  for (int s = 0; s < steps; ++s) sim.step(sim.stable_dt());
+  if (o.individual_steps_active()) {
+    sim.advance_to(t_end);
+    steps = static_cast<int>(sim.steps());
+    sim.gather_step_counts();
+    const StepCounts c = sim.step_counts();
+    if (Comm::world().root())
+      std::printf("individual steps: %ld substeps, %ld updates (%ld woken), %ld blocks\n", c.substeps,
+                  c.updates, c.woken, c.blocks);
+  } else {
+    for (int s = 0; s < steps; ++s) sim.step(sim.stable_dt());
+  }
   write_state(sim, out, steps);
-  if (const auto* d = sim.distribution())
-    std::printf("rank %d: %d owned, %ld migrated, %ld ghost rows, %ld halo retries\n", Comm::world().rank(),
-                d->owned_count(), d->migrated(), d->ghost_rows(), sim.halo_retries());
+  if (const auto* d = sim.distribution()) {
+    std::printf("rank %d: %d owned, %ld migrated, %ld ghost rows, %ld halo retries, %ld re-cuts\n",
+                Comm::world().rank(), d->owned_count(), d->migrated(), d->ghost_rows(), sim.halo_retries(),
+                d->recuts());
+    if (need_recut && d->recuts() == 0) {
+      std::fprintf(stderr, "mpi_check: the flow moved the particles but the domains were never cut again\n");
+      return 1;
+    }
+  }
   return 0;
 }
 
@@ -124,11 +142,12 @@ int neighbours(const std::string& out) {
 int run_case(const std::string& name, const std::string& out) {
   PhysicsOptions o;
   if (name == "neighbours") return neighbours(out);
-  if (name == "sod1d") {  // walls at both ends
+  if (name == "sod1d" || name == "sod1d_steps") {  // walls at both ends
     ShockTubeSetup s;
     s.n_left = 200;
     auto ic = make_shock_tube<1>(s);
-    return run<1, CubicSpline<1>>(ic, o, 60, out);
+    o.individual_steps = name == "sod1d_steps";
+    return run<1, CubicSpline<1>>(ic, o, 60, out, false, 0.05);
   }
   if (name == "shear2d") {  // periodic in x, walls in y, Balsara, Morris-Monaghan alpha
     Box<2> b;
@@ -148,7 +167,7 @@ int run_case(const std::string& name, const std::string& out) {
     o.conductivity_switch = ConductivitySwitch::Sphenix;
     return run<2, WendlandC4<2>>(ic, o, 25, out);
   }
-  if (name == "sedov3d") {  // periodic box, energy in the centre (global steps)
+  if (name == "sedov3d" || name == "sedov3d_steps") {  // periodic box, energy in the centre
     Box<3> b;
     b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
     auto ic = make_uniform_box<3>(b, 16, 1.0, 1e-5, Placement::Lattice, 0.0, 1, 1.2348);
@@ -166,7 +185,17 @@ int run_case(const std::string& name, const std::string& out) {
     o.kernel = KernelType::Cubic;
     o.eta = 1.2348;
     o.conductivity_switch = ConductivitySwitch::Sphenix;
-    return run<3, CubicSpline<3>>(ic, o, 30, out);
+    // _steps: individual time steps with the limiter (the blast wakes the cold gas across ranks)
+    o.individual_steps = name == "sedov3d_steps";
+    return run<3, CubicSpline<3>>(ic, o, 30, out, false, 0.01);
+  }
+  if (name ==
+      "flow1d") {  // periodic, the gas gathers at x = 0.25, inside one domain: the domains must be cut again
+    Box<1> b;
+    b.lo = {0.0}, b.extent = {1.0}, b.periodic = {true};
+    auto ic = make_uniform_box<1>(b, 400, 1.0, 0.1, Placement::Lattice, 0.0, 1, 1.2);
+    for (std::size_t i = 0; i < ic.size(); ++i) ic.v[i] = {-0.5 * std::sin(2 * M_PI * (ic.x[i][0] - 0.25))};
+    return run<1, CubicSpline<1>>(ic, o, 300, out, true);
   }
   if (name == "clump1d") {  // every particle in one domain cell: the other ranks hold none
     Box<1> b;

@@ -5,7 +5,8 @@ Every shipped scene (global steps, small sizes) gives bit for bit the same
 particles on 2 ranks as on 1 (matched by id: rank 0 writes the ranks'
 particles in rank order); a restart continues on another rank count to the
 same final state; a bad state or a failed write stops every rank with one
-message and a non-zero exit; individual time steps are refused with exit 2.
+message and a non-zero exit; individual time steps restart on another rank
+count to the same particles too.
 """
 import json
 import os
@@ -58,7 +59,7 @@ def test_every_shipped_scene_matches_one_rank(tmp):
         outs = {}
         for r in (1, 2):
             outs[r] = os.path.join(tmp, f"{f}.np{r}")
-            p = ksph(r, "run", scene, "--out", outs[r], *small, *GLOBAL, cwd=tmp)
+            p = ksph(r, "run", scene, "--out", outs[r], *small, cwd=tmp)  # the scene's own time steps
             expect(p.returncode == 0, f"{f} on {r} ranks: rc {p.returncode}: {p.stderr[-800:]}")
         if all(os.path.exists(os.path.join(o, "summary.json")) for o in outs.values()):
             expect_same_particles(last_snapshot(outs[1]), last_snapshot(outs[2]), f"{f}: 2 ranks vs 1")
@@ -66,6 +67,7 @@ def test_every_shipped_scene_matches_one_rank(tmp):
             s2 = json.load(open(os.path.join(outs[2], "summary.json")))
             expect(s2["ranks"] == 2 and s1["ranks"] == 1, f"{f}: summary.json names the ranks")
             expect(s2["particles"] == s1["particles"], f"{f}: summary.json counts every rank's particles")
+            expect(s2["time_steps"] == s1["time_steps"], f"{f}: the same steps and particle updates")
             for k in ("mass_final", "energy_final"):
                 a, b = s1["conservation"][k], s2["conservation"][k]
                 expect(abs(a - b) <= 1e-12 * max(1.0, abs(a)), f"{f}: {k} {b} on 2 ranks vs {a} on 1")
@@ -123,15 +125,31 @@ def test_a_failed_write_stops_every_rank(tmp):
            os.path.exists(os.path.join(out, "snapshot_0001.h5")), "the snapshots before the failure stay")
 
 
-def test_individual_steps_are_refused(tmp):
-    p = ksph(2, "run", os.path.join(INPUTS, "sedov_blast_3d.toml"), "--out", os.path.join(tmp, "s"), cwd=tmp)
-    expect(p.returncode == 2, f"exit 2 (got {p.returncode})")
-    errors = [l for l in p.stderr.splitlines() if l.startswith("ksph: error:")]
-    expect(len(errors) == 1 and "physics.time_steps=global" in errors[0], f"one line saying what to do: {errors}")
-    expect(not os.path.exists(os.path.join(tmp, "s", "snapshot_0000.h5")), "nothing written")
+def test_individual_steps_restart_on_other_rank_counts(tmp):
+    scene = os.path.join(INPUTS, "sedov_blast_3d.toml")  # individual steps with the limiter by default
+    args = ["--set", "initial.n=12", "--set", "time.end=0.02", "--set", "time.snapshots=4"]
+    runs = {}
+    for r in (1, 2):
+        runs[r] = os.path.join(tmp, f"np{r}")
+        p = ksph(r, "run", scene, "--out", runs[r], *args, cwd=tmp)
+        expect(p.returncode == 0, f"sedov_blast_3d on {r} ranks: {p.stderr[-800:]}")
+    final1 = os.path.join(runs[1], "snapshot_0004.h5")
+    expect_same_particles(final1, os.path.join(runs[2], "snapshot_0004.h5"), "individual steps: 2 ranks vs 1")
+    s1 = json.load(open(os.path.join(runs[1], "summary.json")))["time_steps"]
+    s2 = json.load(open(os.path.join(runs[2], "summary.json")))["time_steps"]
+    expect(s1["mode"] == "individual" and s1 == s2, f"the same substeps and updates on 2 ranks: {s2} vs {s1}")
+    mid = os.path.join(tmp, "restart_2_to_3")
+    os.makedirs(mid)
+    for j in range(3):
+        shutil.copy(os.path.join(runs[2], f"snapshot_{j:04d}.h5"), mid)
+    shutil.copy(os.path.join(runs[2], "diagnostics.csv"), mid)
+    p = ksph(3, "run", "--restart", os.path.join(mid, "snapshot_0002.h5"), cwd=tmp)
+    expect(p.returncode == 0, f"restart 2 -> 3 ranks: {p.stderr[-800:]}")
+    if p.returncode == 0:
+        expect_same_particles(final1, os.path.join(mid, "snapshot_0004.h5"), "individual steps: 2 ranks, then 3")
 
 
 if __name__ == "__main__":
     main([test_every_shipped_scene_matches_one_rank, test_three_ranks_and_restart_on_other_rank_counts,
           test_a_bad_state_stops_every_rank, test_a_failed_write_stops_every_rank,
-          test_individual_steps_are_refused], ONLY)
+          test_individual_steps_restart_on_other_rank_counts], ONLY)

@@ -260,6 +260,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
                    s.steps() + 1, format_g(s.time()).c_str(), e.what());
       comm.abort(1);
     }
+    s.gather_step_counts();
     if (!root) throw RunFailure("the run failed (rank 0 reports it)");
     const StateFault fault = sf ? sf->fault : check_state(s.particles());
     std::string what = sf ? e.what()
@@ -303,6 +304,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   const Diagnostics d1 = s.diagnostics();
   std::optional<ParticleSet<Dim>> gathered;  // several ranks: every particle, on rank 0
   if (comm.distributed()) gathered = gather_on_root(comm, s.particles());
+  s.gather_step_counts();
   if (!root) return 0;
   const ParticleSet<Dim>& all = gathered ? *gathered : s.particles();
 
@@ -381,11 +383,6 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
   if (req.restart.empty() && start.size() == 0)
     throw SceneError(doc.file() + ": the scene generates no particles");
   const Comm& comm = Comm::world();
-  if (comm.distributed() && scene.physics.individual_steps_active() && !req.check_only &&
-      req.write_initial.empty())
-    throw SceneError(doc.file() + ": physics.time_steps = \"individual\" does not run on " +
-                     std::to_string(comm.size()) +
-                     " MPI ranks yet; run it on one rank, or with --set physics.time_steps=global");
   if (!req.write_initial.empty()) {  // the initial conditions as a particle file, and nothing else
     if (!comm.root()) return 0;
     write_initial_file<Dim>(

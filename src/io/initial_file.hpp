@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/particle_set.hpp"
+#include "io/gadget_header.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/output_file.hpp"
 #include "io/particle_file.hpp"
@@ -77,24 +78,7 @@ void write_initial_file(const std::string& path, const InitialColumns& c, const 
     {
       h5::Handle header(H5Gcreate2(file.id(), "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                         "create /Header");
-      const hid_t g = header.id();
-      std::vector<double> size(3, 1.0), lower(3, 0.0);
-      for (int d = 0; d < Dim; ++d) size[d] = box.extent[d], lower[d] = box.lo[d];
-      std::vector<std::uint32_t> count(6, 0), high(6, 0);
-      count[0] = static_cast<std::uint32_t>(c.n & 0xffffffffu);
-      high[0] = static_cast<std::uint32_t>(static_cast<std::uint64_t>(c.n) >> 32);
-      h5::write_attribute<double>(g, "BoxSize", size);
-      h5::write_attribute<double>(g, "BoxLowerCorner", lower);
-      h5::write_attribute<int>(g, "Dimension", Dim);
-      h5::write_attribute<std::uint32_t>(g, "NumPart_ThisFile", count);
-      h5::write_attribute<std::uint32_t>(g, "NumPart_Total", count);
-      h5::write_attribute<std::uint32_t>(g, "NumPart_Total_HighWord", high);
-      h5::write_attribute<double>(g, "MassTable", std::vector<double>(6, 0.0));
-      h5::write_attribute<int>(g, "Flag_Entropy_ICs", 0);
-      h5::write_attribute<int>(g, "NumFilesPerSnapshot", 1);
-      h5::write_attribute<double>(g, "Time", 0.0);
-      h5::write_string_attribute(g, "BoxBoundary", join_boundary(box_boundary(box)));
-      h5::write_string_attribute(g, "Code", "ksph");
+      write_gadget_header<Dim>(header.id(), box, c.n, 0.0);
     }
     write_units(file.id(), units);
     injected_fault("initial", path);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "io/gadget_header.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/output_file.hpp"
 #include "io/particle_file.hpp"
@@ -69,33 +70,17 @@ void write_snapshot_file(const std::string& path, const std::string& tmp, const 
       h5::Handle header(H5Gcreate2(file.id(), "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                         "create /Header");
       const hid_t g = header.id();
-      std::vector<double> boxsize(3, 1.0), lower(3, 0.0);
-      for (int d = 0; d < Dim; ++d) boxsize[d] = box.extent[d], lower[d] = box.lo[d];
-      std::vector<std::uint32_t> count(6, 0), high(6, 0);
-      count[0] = static_cast<std::uint32_t>(n & 0xffffffffu);
-      high[0] = static_cast<std::uint32_t>(static_cast<std::uint64_t>(n) >> 32);
-      h5::write_attribute<double>(g, "Time", info.time);
+      write_gadget_header<Dim>(g, box, n, info.time);
       h5::write_attribute<double>(g, "Redshift", 0.0);
-      h5::write_attribute<double>(g, "BoxSize", boxsize);
-      h5::write_attribute<double>(g, "BoxLowerCorner", lower);
-      h5::write_attribute<int>(g, "Dimension", Dim);
-      h5::write_attribute<std::uint32_t>(g, "NumPart_ThisFile", count);
-      h5::write_attribute<std::uint32_t>(g, "NumPart_Total", count);
-      h5::write_attribute<std::uint32_t>(g, "NumPart_Total_HighWord", high);
-      h5::write_attribute<double>(g, "MassTable", std::vector<double>(6, 0.0));
-      h5::write_attribute<int>(g, "NumFilesPerSnapshot", 1);
       h5::write_attribute<double>(g, "Omega0", 0.0);
       h5::write_attribute<double>(g, "OmegaLambda", 0.0);
       h5::write_attribute<double>(g, "HubbleParam", 1.0);
       h5::write_attribute<int>(g, "Flag_DoublePrecision", 1);
-      h5::write_attribute<int>(g, "Flag_Entropy_ICs", 0);  // InternalEnergy holds u (what SWIFT reads)
       h5::write_attribute<std::int64_t>(g, "Step", info.step);
       h5::write_attribute<double>(g, "LastTimeStep", info.last_dt);
       h5::write_string_attribute(g, "Scene", info.scene_text);
       h5::write_string_attribute(g, "SceneName", info.scene_name);
       h5::write_string_attribute(g, "SceneOverrides", info.scene_overrides);
-      h5::write_string_attribute(g, "BoxBoundary", join_boundary(box_boundary(box)));
-      h5::write_string_attribute(g, "Code", "ksph");
     }
     write_units(file.id(), info.units);
     injected_fault(fault_kind, path);  // tests: fail with the header written, the data not

@@ -6,6 +6,7 @@
 //   keep_owned   from a full set that every rank holds (the start)
 //   migrate      after a drift: particles whose domain cell belongs to
 //                another rank move there with every attribute
+//   rebalance    a new cut when one rank holds too many particles
 //   add_ghosts   owned particles first, ghosts after (whole records)
 //   locate       after the cell list reordered the particles: where the
 //                owned particles, the sent ones and the ghosts now sit
@@ -60,6 +61,12 @@ void map_through(const IndexView<Space>& where, const IndexView<Space>& in, int 
       KOKKOS_LAMBDA(int k) { out(k) = where(listed ? in(k) : first + k); });
 }
 // slots s < n with keep(perm(s)) (perm(s) < n_own), ascending, then the others ascending
+template <class Space>
+void flag_owned(const IndexView<Space>& perm, int n, int n_own, const IndexView<Space>& flag) {
+  Kokkos::parallel_for(
+      "ksph::dist::flag_owned", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int s) { flag(s) = perm(s) < n_own ? 1 : 0; });
+}
 template <class Space>
 int split_owned(const IndexView<Space>& perm, int n, int n_own, const IndexView<Space>& order) {
   int owned = 0;
@@ -145,6 +152,30 @@ class Distribution {
     migrated_ += static_cast<long>(send.size());
   }
 
+  // Cuts the curve again when the most loaded rank holds more than `threshold`
+  // times the mean particle count, and moves the particles to their new owners.
+  // (Ownership never changes the particles' values, so a re-cut changes no result.)
+  bool rebalance(Particles& ps, double threshold) {
+    const int n = static_cast<int>(ps.size());
+    const auto cell = detail::domain_cells<Dim, Space>(ps.position(), n, map_.grid());
+    auto hc = Kokkos::create_mirror_view(cell);
+    Kokkos::deep_copy(hc, cell);
+    std::vector<long> weights(map_.cells(), 0);
+    for (int i = 0; i < n; ++i) ++weights[hc(i)];
+    comm_.sum(weights);
+    std::vector<long> load(comm_.size(), 0);
+    long total = 0;
+    for (int c = 0; c < map_.cells(); ++c) load[map_.owners()[c]] += weights[c], total += weights[c];
+    const double mean = static_cast<double>(total) / comm_.size();
+    const long most = *std::max_element(load.begin(), load.end());
+    if (total == 0 || most <= threshold * mean) return false;
+    map_.cut(weights);
+    migrate(ps);
+    ++recuts_;
+    return true;
+  }
+  long recuts() const { return recuts_; }
+
   // Ghosts: every owned particle whose domain cell lies within `width` (per
   // axis) of another rank's cell goes there; they arrive after the owned ones.
   void add_ghosts(Particles& ps, double width) {
@@ -185,8 +216,12 @@ class Distribution {
     detail::map_through<Space>(where_, send_idx_, 0, static_cast<int>(send_.size()), send_slots_);
     detail::map_through<Space>(where_, IndexView<Space>(), n_own_, n_ghost_, ghost_slots_);
     detail::split_owned<Space>(perm, n, n_own_, owned_slots_);
+    grow(owned_flag_, n, "ksph::dist::owned_flag");
+    detail::flag_owned<Space>(perm, n, n_own_, owned_flag_);
     located_ = true;
   }
+  // slot -> 1 where this rank owns the particle, 0 for a ghost (after locate()).
+  const IndexView<Space>& owned_flags() const { return owned_flag_; }
 
   // The ghosts take their owners' values of these per-particle Views (1D, after locate()).
   template <class... Views>
@@ -274,8 +309,8 @@ class Distribution {
   bool has_ghosts_ = false, located_ = false;
   std::vector<int> send_;
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
-  IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_;
-  long migrated_ = 0, ghost_rows_ = 0, refreshed_values_ = 0;
+  IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_;
+  long migrated_ = 0, ghost_rows_ = 0, refreshed_values_ = 0, recuts_ = 0;
 };
 
 }  // namespace ksph

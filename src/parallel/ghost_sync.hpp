@@ -22,6 +22,7 @@ struct GhostSync {
   double halo_width;  // the width the ghosts were gathered for
   double cell_width;  // the cell grid's width (a neighbour window spans up to one more)
   double* needed;     // out: the width the density pass's h needs
+  bool over_all;      // the half shell over every particle: decided from every rank's counts
 
   bool density_done(const ParticleSet<Dim, Space>& ps) const {
     const auto h = ps.scalar(Scalar::SmoothingLength);
@@ -47,7 +48,7 @@ struct GhostSync {
   void conductivity_done(const ParticleSet<Dim, Space>& ps) const {
     refresh_if(ps, {Scalar::DiffusionAlpha});
   }
-  bool all_owned_active() const { return true; }
+  bool half_shell_over_all(int, int) const { return over_all; }
   static double global_max(double v) { return Comm::world().max(v); }
 
  private:

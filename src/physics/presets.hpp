@@ -95,7 +95,7 @@ inline KindMethod kind_method(const std::string& kind, double gamma, int dim) {
               "physics.conductivity.switch = \"sphenix\""};
     m.why =
         "the cubic spline at SWIFT's 48 neighbours with the SPHENIX conductivity switch in blasts: at "
-        "equal wall time 0.6-0.75x the Sedov error of Wendland C4 at 113 neighbours with constant "
+        "equal wall time 0.77-0.85x the Sedov error of Wendland C4 at 113 neighbours with constant "
         "conductivity";
   }
   return m;

@@ -33,6 +33,7 @@
 #include "neighbors/cell_list.hpp"
 #include "neighbors/pair_contract.hpp"
 #include "neighbors/windows.hpp"
+#include "parallel/comm.hpp"
 #include "sim/step_criteria.hpp"
 
 namespace ksph {
@@ -114,8 +115,10 @@ class BlockTimeline {
   const ActiveSet<Space>& active() const { return active_; }
 
   // A new block at time t, every particle synchronised there: bins from each
-  // particle's criteria, capped at twice its last step.
-  void start_block(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& opt, double t, double left) {
+  // particle's criteria, capped at twice its last step. comm: the ranks that
+  // share the block (its length from every rank's steps).
+  void start_block(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& opt, double t, double left,
+                   const Comm* comm = nullptr) {
     const int n = static_cast<int>(ps.size());
     allocate(n);
     const auto crit = StepCriteria<Dim, Space>::from(ps, opt);
@@ -130,6 +133,7 @@ class BlockTimeline {
           mx = math::max(mx, d);
         },
         Kokkos::Min<double>(lo), Kokkos::Max<double>(hi));
+    if (comm) lo = comm->min(lo), hi = comm->max(hi);
     if (!(lo > 0.0) || !std::isfinite(lo))
       throw std::runtime_error("time step " + std::to_string(lo) + " at t = " + std::to_string(t) +
                                " is not a positive finite number: the run has become unstable");
@@ -149,23 +153,34 @@ class BlockTimeline {
     ++counts_.blocks;
   }
 
-  // The tick where the shortest step ends.
-  Tick next_tick(const ParticleSet<Dim, Space>& ps) const {
+  // The tick where the shortest step ends (comm: on every rank).
+  Tick next_tick(const ParticleSet<Dim, Space>& ps, const Comm* comm = nullptr) const {
     const auto bin = ps.scalar(Scalar::TimeBin);
     int deepest = 0;
     Kokkos::parallel_reduce(
         "ksph::bins::deepest", Kokkos::RangePolicy<Space>(0, ps.size()),
         KOKKOS_LAMBDA(int i, int& m) { m = math::max(m, static_cast<int>(bin(i))); },
         Kokkos::Max<int>(deepest));
+    if (comm) deepest = static_cast<int>(comm->max(static_cast<double>(deepest)));
     const Tick T = bin_ticks(deepest);
     return (now_ / T + 1) * T;
   }
 
   // The particles that end a step at tick `next`: the due ones and, with the
   // limiter, their neighbours woken from steps > 4x longer. Particles must be in
-  // cell order.
+  // cell order. Several ranks: `own` flags this rank's particles (ghosts wake
+  // them but are not active themselves); whether the limiter runs is decided
+  // over every rank; a repeated selection (own.count_it false) is not counted.
+  struct Ownership {
+    IndexView<Space> flag;  // empty: every particle is this rank's
+    int count = 0;          // this rank's particles
+    const Comm* comm = nullptr;
+    bool count_it = true;
+  };
   const ActiveSet<Space>& select_active(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells,
-                                        double kernel_radius, Tick next, bool limiter) {
+                                        double kernel_radius, Tick next, bool limiter,
+                                        const Ownership& own = Ownership{}) {
+    const IndexView<Space> owned = own.flag;
     const int n = static_cast<int>(ps.size());
     allocate(n);
     const auto bin = ps.scalar(Scalar::TimeBin);
@@ -182,24 +197,34 @@ class BlockTimeline {
           ++sum;
         },
         due);
-    if (limiter && due < n) wake_neighbours(ps, cells, kernel_radius, due);
-    int count = due;
-    if (limiter && due < n) {
+    int count = due, due_here = due;
+    if (owned.extent(0)) {  // this rank's due particles, then (below) its due and woken ones
+      Kokkos::parallel_reduce(
+          "ksph::bins::due_owned", Kokkos::RangePolicy<Space>(0, due),
+          KOKKOS_LAMBDA(int k, int& c) { c += owned(list(k)); }, due_here);
+    }
+    // the limiter runs unless every particle (of every rank) is due
+    const bool wakes = limiter && (own.comm ? own.comm->any(due_here < own.count) : due < n);
+    if (wakes) wake_neighbours(ps, cells, kernel_radius, due);
+    if (wakes || owned.extent(0)) {
       Kokkos::parallel_scan(
           "ksph::bins::active", Kokkos::RangePolicy<Space>(0, n),
           KOKKOS_LAMBDA(int i, int& sum, bool final) {
             const int b = static_cast<int>(bin(i));
-            if (next % bin_ticks(b) != 0 && wake(i) <= b) return;
+            if (next % bin_ticks(b) != 0 && (!wakes || wake(i) <= b)) return;
+            if (owned.extent(0) && !owned(i)) return;
             if (final) list(sum) = i;
             ++sum;
           },
           count);
     }
-    active_.list = count == n ? IndexView<Space>() : list_;
+    active_.list = count == n && !owned.extent(0) ? IndexView<Space>() : list_;
     active_.count = count;
-    counts_.updates += count;
-    counts_.woken += count - due;
-    ++counts_.substeps;
+    if (own.count_it) {
+      counts_.updates += count;
+      counts_.woken += count - due_here;
+      ++counts_.substeps;
+    }
     return active_;
   }
 

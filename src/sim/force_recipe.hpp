@@ -31,8 +31,9 @@ struct NoGhosts {
   void switch_done(const P&) const {}
   template <class P>
   void conductivity_done(const P&) const {}
-  // The active set is every owned particle of every rank (so the half shell runs over all).
-  bool all_owned_active() const { return false; }
+  // Whether the half shell runs over every particle (its inactive results
+  // unused): beyond half the particles active it is cheaper than gathering.
+  bool half_shell_over_all(int active, int n) const { return 2 * active > n; }
   // A maximum over every rank (nullptr: this rank holds every particle).
   static constexpr double (*global_max)(double) = nullptr;
 };
@@ -105,7 +106,7 @@ class ForceRecipe {
     // (A half shell over a subset's pairs measured slower still: every
     // inactive particle walks its windows to find the active ones.)
     const bool half_shell = Shapes::force == LoopShape::HalfShell &&
-                            (ghosts.all_owned_active() || 2 * active.count > static_cast<int>(n));
+                            ghosts.half_shell_over_all(active.count, static_cast<int>(n));
     const ActiveSet<Space> pass = half_shell ? ActiveSet<Space>::all(static_cast<int>(n)) : active;
     // force pairs count within either support: each particle's search radius
     force_reach(ps, pass);

@@ -8,7 +8,9 @@
 // On several MPI ranks (parallel/distribution.hpp) each rank steps the
 // particles it owns: after the drift they migrate to their cells' owners, the
 // force evaluation adds ghosts within the halo and refreshes them between its
-// phases, and the ghosts go again before the kick is closed. Global steps only.
+// phases, and the ghosts go again before the kick is closed. Under individual
+// steps the block, the next tick and whether the limiter runs are global; a
+// rank's ghosts wake its particles as their neighbours would on one rank.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "parallel/ghost_sync.hpp"
 #include "sim/block_timeline.hpp"
@@ -41,6 +44,10 @@ void log_sum_and_max(const View& h, int n, double& sum_log, double& hmax) {
       sum_log, Kokkos::Max<double>(hmax));
 }
 }  // namespace detail
+
+// Several ranks: the domains are cut again when one rank holds more than this
+// times the mean particle count.
+inline constexpr double kRecutImbalance = 1.1;
 
 // Shapes: the loop shape of each pass (neighbors/neighbor_loop.hpp).
 template <int Dim, class K, class Space = Kokkos::DefaultExecutionSpace, class Shapes = DefaultShapes<Space>>
@@ -98,8 +105,20 @@ class Simulation {
   // Every particle at the same time (always, under global steps): the state is
   // one a snapshot may hold and a restart continue from.
   bool synchronised() const { return !individual_steps() || timeline_.synchronised(); }
-  // Substeps, particle updates (force evaluations) and steps per bin (individual steps).
-  StepCounts step_counts() const { return timeline_.counts(); }
+  // Substeps, particle updates (force evaluations) and steps per bin (individual
+  // steps); several ranks: every rank's, as of the last gather_step_counts().
+  StepCounts step_counts() const { return dist_ ? global_counts_ : timeline_.counts(); }
+  // Several ranks: sums the ranks' step counts (every rank calls it).
+  void gather_step_counts() {
+    if (!dist_) return;
+    StepCounts c = timeline_.counts();
+    std::vector<long> v{c.updates, c.woken};
+    v.insert(v.end(), c.per_bin.begin(), c.per_bin.end());
+    dist_->comm().sum(v);
+    c.updates = v[0], c.woken = v[1];
+    std::copy(v.begin() + 2, v.end(), c.per_bin.begin());
+    global_counts_ = c;
+  }
 
   // The largest stable global step (or the fixed step of the seed's method).
   double stable_dt() {
@@ -120,9 +139,13 @@ class Simulation {
     const double eps = 1e-14 * std::max(1.0, std::fabs(t_target));
     while (t_target - t_ > eps) {
       if (individual_steps()) {
+        if (dist_) {  // between blocks: a re-cut moves no particle mid-block
+          auto scope = times_.time(Phase::Exchange);
+          dist_->rebalance(ps_, kRecutImbalance);
+        }
         {
           auto scope = times_.time(Phase::Integrate);
-          timeline_.start_block(ps_, opt_, t_, t_target - t_);
+          timeline_.start_block(ps_, opt_, t_, t_target - t_, dist_ ? &dist_->comm() : nullptr);
         }
         while (!timeline_.synchronised()) {
           substep();
@@ -155,6 +178,7 @@ class Simulation {
     if (dist_) {
       auto scope = times_.time(Phase::Exchange);
       dist_->migrate(ps_);
+      dist_->rebalance(ps_, kRecutImbalance);
     }
     compute_forces(dt);
     {
@@ -169,7 +193,7 @@ class Simulation {
 
   // One substep of individual steps: to the end of the shortest step in the block.
   void substep() {
-    const Tick next = timeline_.next_tick(ps_);
+    const Tick next = timeline_.next_tick(ps_, dist_ ? &dist_->comm() : nullptr);
     const double t_next = timeline_.time_of(next);
     const double dt = t_next - t_;
     check_dt(dt);
@@ -177,6 +201,40 @@ class Simulation {
       auto scope = times_.time(Phase::Integrate);
       drift(ps_, box_, opt_, dt);
     }
+    if (dist_) {
+      distributed_substep(next);
+    } else {
+      local_substep(next);
+    }
+    t_ = t_next;
+    ++steps_;
+    last_dt_ = dt;
+  }
+
+  // Several ranks: each rank's due particles and the ones the limiter wakes
+  // (ghosts wake this rank's particles as neighbours would on one rank).
+  void distributed_substep(Tick next) {
+    {
+      auto scope = times_.time(Phase::Exchange);
+      dist_->migrate(ps_);
+    }
+    using Own = typename BlockTimeline<Dim, Space>::Ownership;
+    const ActiveSet<Space> active = evaluate_distributed(
+        [&](bool first) {
+          auto scope = times_.time(Phase::Integrate);
+          const Own own{dist_->owned_flags(), dist_->owned_count(), &dist_->comm(), first};
+          return timeline_.select_active(ps_, forces_.cells(), K::radius, next, opt_.step_limiter, own);
+        },
+        [&] { return timeline_.step_taken(ps_, next); });
+    {
+      auto scope = times_.time(Phase::Integrate);
+      kick(ps_, forces_.a_new(), forces_.rate_new(), active, timeline_.step_taken(ps_, next));
+      timeline_.assign_bins(ps_, opt_, next, opt_.step_limiter);
+    }
+    release_ghosts();
+  }
+
+  void local_substep(Tick next) {
     forces_.bin(ps_, box_, times_);
     const ActiveSet<Space>* active;
     {
@@ -189,9 +247,6 @@ class Simulation {
       kick(ps_, forces_.a_new(), forces_.rate_new(), *active, timeline_.step_taken(ps_, next));
       timeline_.assign_bins(ps_, opt_, next, opt_.step_limiter);
     }
-    t_ = t_next;
-    ++steps_;
-    last_dt_ = dt;
   }
 
   Diagnostics diagnostics() const {
@@ -301,18 +356,17 @@ class Simulation {
   void distribute() {
     const Comm& comm = Comm::world();
     if (!comm.distributed()) return;
-    if (opt_.individual_steps_active())
-      throw std::invalid_argument(
-          "individual time steps do not run on more than one MPI rank yet: set time_steps.individual = false "
-          "or run on one rank");
     dist_ = std::make_unique<Distribution<Dim, Space>>(comm, box_);
     auto scope = times_.time(Phase::Exchange);
     dist_->keep_owned(ps_);
   }
 
   // Ghosts within the halo, bin, evaluate; a halo that the new h outgrew is
-  // widened and the evaluation repeated from the same state.
-  void compute_forces_distributed(double since) {
+  // widened and the evaluation repeated from the same state. select(first):
+  // the active particles (after the bin); elapsed(): their time since their
+  // last evaluation (made after the ghosts arrived: the Views may have grown).
+  template <class Select, class MakeElapsed>
+  ActiveSet<Space> evaluate_distributed(const Select& select, const MakeElapsed& elapsed) {
     const Comm& comm = dist_->comm();
     double sum_log = 0.0, hmax = 0.0;
     detail::log_sum_and_max(ps_.scalar(Scalar::SmoothingLength), static_cast<int>(ps_.size()), sum_log, hmax);
@@ -321,26 +375,32 @@ class Simulation {
     if (!std::isfinite(typical) || !(typical > 0.0)) typical = 1.0;
     const CellGrid<Dim> grid = force_cell_grid<Dim, K>(box_, typical, static_cast<std::size_t>(n_total));
     double width = 1.1 * K::radius * comm.max(hmax) + grid.width;
-    for (;;) {
+    for (bool first = true;; first = false) {
       {
         auto scope = times_.time(Phase::Exchange);
         dist_->add_ghosts(ps_, width);
       }
       forces_.bin(ps_, box_, times_, &grid);
       dist_->locate(forces_.cells().permutation());
+      const ActiveSet<Space> active = select(first);
+      // the half shell over all when more than half of all particles are active, as on one rank
+      const bool over_all = 2 * comm.sum(static_cast<long>(active.count)) > n_total;
       if (!h_before_.extent(0) || h_before_.extent(0) < ps_.size())
         h_before_ = ScalarView<Space>("ksph::dist::h_before", ps_.capacity());
       const std::pair<std::size_t, std::size_t> all(0, ps_.size());
       const auto hs = ps_.scalar(Scalar::SmoothingLength);
       Kokkos::deep_copy(Kokkos::subview(h_before_, all), Kokkos::subview(hs, all));
       double needed = 0.0;
-      const GhostSync<Dim, Space> sync{dist_.get(), K::radius, width, grid.width, &needed};
-      if (forces_.evaluate(ps_, box_, opt_, times_, dist_->owned(), SameStep{since}, sync)) return;
+      const GhostSync<Dim, Space> sync{dist_.get(), K::radius, width, grid.width, &needed, over_all};
+      if (forces_.evaluate(ps_, box_, opt_, times_, active, elapsed(), sync)) return active;
       Kokkos::deep_copy(Kokkos::subview(hs, all), Kokkos::subview(h_before_, all));
       release_ghosts();
       width = 1.1 * needed;
       ++halo_retries_;
     }
+  }
+  void compute_forces_distributed(double since) {
+    evaluate_distributed([&](bool) { return dist_->owned(); }, [&] { return SameStep{since}; });
   }
 
  public:
@@ -359,6 +419,7 @@ class Simulation {
   Particles ps_;
   ForceRecipe<Dim, K, Space, Shapes> forces_;
   std::unique_ptr<Distribution<Dim, Space>> dist_;
+  StepCounts global_counts_;
   ScalarView<Space> h_before_;
   long halo_retries_ = 0;
   BlockTimeline<Dim, Space> timeline_;

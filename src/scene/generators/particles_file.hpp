@@ -144,8 +144,8 @@ LoadedParticles<Dim> load_particles(SceneDoc& doc, const Scene& scene, const std
   for (int d = 0; d < Dim; ++d) shift_default[d] = out.box.lo[d] - hd.origin[d];
   const auto shift = read_axes<Dim>(doc, "initial.shift", shift_default);
   // the analysis' own keys are read now, so that check_all_used knows them
-  const std::string solution =
-      doc.get_choice("analysis.solution", "none", {"none", "shock_tube", "sedov_blast"});
+  // (analysis.solution itself was read with the scene: its method_kind)
+  const std::string& solution = scene.method_kind;
   if (solution == "shock_tube") {
     read_shock_tube(doc, scene);
     doc.get_doubles("analysis.l1_range", {});
@@ -385,7 +385,7 @@ LoadedParticles<Dim> load_particles_file(SceneDoc& doc, const Scene& scene,
 // The analysis the scene asked for (analysis.solution), in the scene's coordinates.
 template <int Dim>
 AnalysisResult analyze_particles_file(SceneDoc& doc, const Scene& scene, const HostState<Dim>& st) {
-  const std::string solution = doc.get_string("analysis.solution", "none");
+  const std::string& solution = scene.method_kind;  // analysis.solution (scene/scene.hpp)
   if (solution == "shock_tube") return analyze_shock_tube<Dim>(doc, scene, st);
   if (solution == "sedov_blast" && Dim > 1) return analyze_sedov<Dim>(doc, scene, st);
   return {};
