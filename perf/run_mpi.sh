@@ -19,6 +19,7 @@ mpi=(mpirun --allow-run-as-root --oversubscribe --bind-to none)
 cases=(
   "box3d_32|$root/inputs/uniform_box_3d.toml|--set initial.n=32 --set time.end=0.05"
   "sedov3d_32|$root/inputs/sedov_blast_3d.toml|--set initial.n=32 --set physics.time_steps=global --set time.end=0.02"
+  "sedov3d_32_steps|$root/inputs/sedov_blast_3d.toml|--set initial.n=32 --set time.end=0.02"
   "kh2d_128|$root/inputs/kelvin_helmholtz_2d.toml|--set initial.n=128 --set time.end=0.2"
   "sod1d_3200|$root/inputs/sod_1d.toml|--set initial.n_left=3200 --set time.end=0.05"
 )
