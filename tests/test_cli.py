@@ -17,7 +17,7 @@ import xml.etree.ElementTree as ET
 
 import h5py
 import numpy as np
-from cli_harness import expect, main
+from cli_harness import expect, expect_bitwise_equal, main
 from shipped_scenes import SMALL
 
 KSPH, INPUTS = sys.argv[1], sys.argv[2]
@@ -117,21 +117,6 @@ def test_snapshot_layout(tmp):
         expect(key in s, f"summary.json has {key}")
     expect(0 < s["errors"]["L1_rho"] < 0.02, f"summary L1_rho {s['errors'].get('L1_rho')}")
     expect(not [f for f in os.listdir(out) if f.endswith(".tmp")], "no temporary files left")
-
-
-def datasets(path):
-    with h5py.File(path, "r") as f:
-        return {k: f["PartType0"][k][:] for k in f["PartType0"]}, f["Header"].attrs["Time"][0]
-
-
-def expect_bitwise_equal(a, b, what):
-    da, ta = datasets(a)
-    db, tb = datasets(b)
-    expect(ta == tb, f"{what}: same time {ta} vs {tb}")
-    expect(set(da) == set(db), f"{what}: same datasets")
-    for k in da:
-        expect(da[k].shape == db[k].shape and np.array_equal(da[k].view(np.uint8), db[k].view(np.uint8)),
-               f"{what}: {k} bitwise equal")
 
 
 def restart_from_copy(tmp, full, k, last, what):

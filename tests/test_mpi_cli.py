@@ -14,9 +14,7 @@ import shutil
 import subprocess
 import sys
 
-import h5py
-import numpy as np
-from cli_harness import expect, main
+from cli_harness import expect, expect_bitwise_equal, main
 from shipped_scenes import SMALL
 
 KSPH, INPUTS, MPIEXEC = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3]
@@ -31,22 +29,30 @@ def ksph(ranks, *args, env=None, cwd=None):
     return subprocess.run(cmd, cwd=cwd, env=e, capture_output=True, text=True, timeout=300)
 
 
-def by_id(path):
-    with h5py.File(path, "r") as f:
-        g = f["PartType0"]
-        order = np.argsort(g["ParticleIDs"][:], kind="stable")
-        return {k: g[k][:][order] for k in g.keys()}, float(f["Header"].attrs["Time"])
-
-
 def expect_same_particles(a, b, what):
-    da, ta = by_id(a)
-    db, tb = by_id(b)
-    expect(ta == tb, f"{what}: same time {ta} vs {tb}")
-    expect(set(da) == set(db), f"{what}: same datasets")
-    for k in da:
-        if k in db:
-            same = da[k].shape == db[k].shape and np.array_equal(da[k].view(np.uint8), db[k].view(np.uint8))
-            expect(same, f"{what}: {k} bitwise equal")
+    expect_bitwise_equal(a, b, what, by_id=True)
+
+
+def run_on(ranks, scene, args, tmp):
+    """The scene on each rank count; returns {ranks: output folder}."""
+    runs = {}
+    for r in ranks:
+        runs[r] = os.path.join(tmp, f"np{r}")
+        p = ksph(r, "run", scene, "--out", runs[r], *args, cwd=tmp)
+        expect(p.returncode == 0, f"{os.path.basename(scene)} on {r} ranks: {p.stderr[-800:]}")
+    return runs
+
+
+def restart_from_copy(run, k, dst, tmp, name):
+    """Snapshots 0..k of `run` copied into a new folder, restarted from k on dst ranks."""
+    mid = os.path.join(tmp, name)
+    os.makedirs(mid)
+    for j in range(k + 1):
+        shutil.copy(os.path.join(run, f"snapshot_{j:04d}.h5"), mid)
+    shutil.copy(os.path.join(run, "diagnostics.csv"), mid)
+    p = ksph(dst, "run", "--restart", os.path.join(mid, f"snapshot_{k:04d}.h5"), cwd=tmp)
+    expect(p.returncode == 0, f"{name}: {p.stderr[-800:]}")
+    return mid if p.returncode == 0 else None
 
 
 def last_snapshot(folder):
@@ -80,22 +86,12 @@ def test_every_shipped_scene_matches_one_rank(tmp):
 def test_three_ranks_and_restart_on_other_rank_counts(tmp):
     scene = os.path.join(INPUTS, "sod_2d.toml")
     args = ["--set", "time.snapshots=6", "--set", "initial.n_left=40", *GLOBAL]
-    runs = {}
-    for r in (1, 3):
-        runs[r] = os.path.join(tmp, f"np{r}")
-        p = ksph(r, "run", scene, "--out", runs[r], *args, cwd=tmp)
-        expect(p.returncode == 0, f"sod_2d on {r} ranks: {p.stderr[-800:]}")
+    runs = run_on((1, 3), scene, args, tmp)
     final1 = os.path.join(runs[1], "snapshot_0006.h5")
     expect_same_particles(final1, os.path.join(runs[3], "snapshot_0006.h5"), "sod_2d: 3 ranks vs 1")
     for src, dst in ((3, 2), (1, 3), (3, 1)):
-        mid = os.path.join(tmp, f"restart_{src}_to_{dst}")
-        os.makedirs(mid)
-        for j in range(4):
-            shutil.copy(os.path.join(runs[src], f"snapshot_{j:04d}.h5"), mid)
-        shutil.copy(os.path.join(runs[src], "diagnostics.csv"), mid)
-        p = ksph(dst, "run", "--restart", os.path.join(mid, "snapshot_0003.h5"), cwd=tmp)
-        expect(p.returncode == 0, f"restart {src} -> {dst} ranks: {p.stderr[-800:]}")
-        if p.returncode == 0:
+        mid = restart_from_copy(runs[src], 3, dst, tmp, f"restart_{src}_to_{dst}")
+        if mid:
             expect_same_particles(final1, os.path.join(mid, "snapshot_0006.h5"),
                                   f"written on {src} ranks, restarted on {dst}")
 
@@ -128,24 +124,14 @@ def test_a_failed_write_stops_every_rank(tmp):
 def test_individual_steps_restart_on_other_rank_counts(tmp):
     scene = os.path.join(INPUTS, "sedov_blast_3d.toml")  # individual steps with the limiter by default
     args = ["--set", "initial.n=12", "--set", "time.end=0.02", "--set", "time.snapshots=4"]
-    runs = {}
-    for r in (1, 2):
-        runs[r] = os.path.join(tmp, f"np{r}")
-        p = ksph(r, "run", scene, "--out", runs[r], *args, cwd=tmp)
-        expect(p.returncode == 0, f"sedov_blast_3d on {r} ranks: {p.stderr[-800:]}")
+    runs = run_on((1, 2), scene, args, tmp)
     final1 = os.path.join(runs[1], "snapshot_0004.h5")
     expect_same_particles(final1, os.path.join(runs[2], "snapshot_0004.h5"), "individual steps: 2 ranks vs 1")
     s1 = json.load(open(os.path.join(runs[1], "summary.json")))["time_steps"]
     s2 = json.load(open(os.path.join(runs[2], "summary.json")))["time_steps"]
     expect(s1["mode"] == "individual" and s1 == s2, f"the same substeps and updates on 2 ranks: {s2} vs {s1}")
-    mid = os.path.join(tmp, "restart_2_to_3")
-    os.makedirs(mid)
-    for j in range(3):
-        shutil.copy(os.path.join(runs[2], f"snapshot_{j:04d}.h5"), mid)
-    shutil.copy(os.path.join(runs[2], "diagnostics.csv"), mid)
-    p = ksph(3, "run", "--restart", os.path.join(mid, "snapshot_0002.h5"), cwd=tmp)
-    expect(p.returncode == 0, f"restart 2 -> 3 ranks: {p.stderr[-800:]}")
-    if p.returncode == 0:
+    mid = restart_from_copy(runs[2], 2, 3, tmp, "restart_2_to_3")
+    if mid:
         expect_same_particles(final1, os.path.join(mid, "snapshot_0004.h5"), "individual steps: 2 ranks, then 3")
 
 
