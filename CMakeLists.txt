@@ -27,7 +27,26 @@ endforeach()
 message(STATUS "ksph: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}")
 message(STATUS "ksph: Kokkos backends: ${_ksph_backends}")
 
+# Ranks: MPI when enabled (the default set-up installs Debian's OpenMPI), else
+# one rank. Only src/parallel/*_mpi.cpp name MPI, so the two builds differ in
+# those object files.
+option(KSPH_ENABLE_MPI "Run on several MPI ranks under mpirun (needs an MPI, e.g. libopenmpi-dev)" ON)
+# With MPI every rank writes its own rows of each snapshot where HDF5 was built
+# for MPI (Debian: libhdf5-openmpi-dev); with a serial HDF5 rank 0 writes them.
+option(KSPH_PARALLEL_HDF5 "With MPI: snapshots written by every rank at once (needs a parallel HDF5)" ON)
+# A CUDA-aware MPI reads and writes device memory: messages skip the host copies.
+option(KSPH_MPI_DEVICE_BUFFERS "With MPI: hand device buffers to MPI directly (a CUDA-aware MPI)" OFF)
+if(KSPH_ENABLE_MPI AND KSPH_PARALLEL_HDF5)
+  set(HDF5_PREFER_PARALLEL TRUE)
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
+# HDF5 as ksph uses it: a parallel HDF5's headers include mpi.h.
+add_library(ksph_hdf5 INTERFACE)
+target_link_libraries(ksph_hdf5 INTERFACE HDF5::HDF5)
+if(HDF5_IS_PARALLEL)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(ksph_hdf5 INTERFACE MPI::MPI_C)
+endif()
 
 # Interface target: the solver is header-only templates over Dim and the
 # execution space; the executables instantiate them.
@@ -53,7 +72,7 @@ endif()
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
-target_link_libraries(ksph_core INTERFACE HDF5::HDF5)
+target_link_libraries(ksph_core INTERFACE ksph_hdf5)
 
 # Scene-file parsing: toml++ stays in this host-only library (nvcc cannot compile it).
 add_library(ksph_scene_doc STATIC src/scene/scene_doc.cpp)
@@ -65,23 +84,32 @@ if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
 endif()
 target_link_libraries(ksph_core INTERFACE ksph_scene_doc)
 
-# Ranks: MPI when enabled (the default set-up installs Debian's OpenMPI), else
-# one rank. Only src/parallel/comm_mpi.cpp names MPI, so the two builds differ
-# in that one object file.
-option(KSPH_ENABLE_MPI "Run on several MPI ranks under mpirun (needs an MPI, e.g. libopenmpi-dev)" ON)
 if(KSPH_ENABLE_MPI)
   find_package(MPI COMPONENTS CXX)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "ksph: KSPH_ENABLE_MPI is ON but no MPI was found: install libopenmpi-dev "
                         "(bash scripts/setup.sh does) or configure with -DKSPH_ENABLE_MPI=OFF")
   endif()
-  add_library(ksph_comm STATIC src/parallel/comm_mpi.cpp)
+  set(KSPH_HAS_PARALLEL_HDF5 0)
+  if(KSPH_PARALLEL_HDF5 AND HDF5_IS_PARALLEL)
+    set(KSPH_HAS_PARALLEL_HDF5 1)
+    set(_ksph_hdf5_ranks src/parallel/hdf5_ranks_mpi.cpp)
+    message(STATUS "ksph: parallel HDF5: every rank writes its rows of each snapshot")
+  else()
+    set(_ksph_hdf5_ranks src/parallel/hdf5_ranks_none.cpp)
+    message(STATUS "ksph: serial HDF5: rank 0 writes each snapshot (install libhdf5-openmpi-dev for parallel writes)")
+  endif()
+  add_library(ksph_comm STATIC src/parallel/comm_mpi.cpp ${_ksph_hdf5_ranks})
   target_link_libraries(ksph_comm PUBLIC MPI::MPI_CXX)
+  if(KSPH_MPI_DEVICE_BUFFERS)
+    target_compile_definitions(ksph_comm PUBLIC KSPH_MPI_DEVICE_BUFFERS)
+  endif()
   message(STATUS "ksph: MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE})")
 else()
-  add_library(ksph_comm STATIC src/parallel/comm_serial.cpp)
+  add_library(ksph_comm STATIC src/parallel/comm_serial.cpp src/parallel/hdf5_ranks_none.cpp)
   message(STATUS "ksph: MPI off (one rank)")
 endif()
+target_link_libraries(ksph_comm PUBLIC ksph_hdf5)
 target_include_directories(ksph_comm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(ksph_comm PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")

@@ -17,7 +17,7 @@ prefix="$cache/kokkos-3.4.01-openmp"
 stamp="$prefix/.ksph-complete"
 log() { echo "[setup] $*" >&2; }
 
-packages=(g++ cmake make pkg-config dpkg-dev xz-utils openmpi-bin libopenmpi-dev
+packages=(g++ cmake make pkg-config dpkg-dev xz-utils openmpi-bin libopenmpi-dev libhdf5-openmpi-dev
   libhdf5-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev
   python3-numpy python3-h5py python3-matplotlib)

@@ -105,7 +105,7 @@ set_tests_properties(switches.what_each_switch_does PROPERTIES LABELS "fast" TIM
 if(KSPH_ENABLE_MPI)
   add_executable(mpi_check mpi_check.cpp)
   target_link_libraries(mpi_check PRIVATE ksph_core)
-  foreach(case neighbours sod1d sod1d_steps shear2d iad2d sedov3d sedov3d_steps flow1d clump1d)
+  foreach(case neighbours neighbours_walls neighbours_slab sod1d sod1d_steps shear2d iad2d sedov3d sedov3d_steps flow1d clump1d)
     add_test(NAME mpi.${case} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.py
                                       $<TARGET_FILE:mpi_check> ${MPIEXEC_EXECUTABLE} ${case})
     set_tests_properties(mpi.${case} PROPERTIES LABELS "fast" TIMEOUT 600 ENVIRONMENT "OMP_PROC_BIND=false")
@@ -117,12 +117,15 @@ if(KSPH_ENABLE_MPI)
             test_individual_steps_restart_on_other_rank_counts)
     add_test(NAME mpi.cli.${t} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_cli.py $<TARGET_FILE:ksph>
                                        ${CMAKE_SOURCE_DIR}/inputs ${MPIEXEC_EXECUTABLE} ${t})
-    set_tests_properties(mpi.cli.${t} PROPERTIES LABELS "fast" TIMEOUT 900)
+    set_tests_properties(mpi.cli.${t} PROPERTIES LABELS "fast" TIMEOUT 900
+                         ENVIRONMENT "KSPH_TEST_PARALLEL_HDF5=${KSPH_HAS_PARALLEL_HDF5}")
   endforeach()
 endif()
 
 # The one-rank collectives of a build without MPI, compiled in every build.
-add_executable(test_comm_serial test_comm_serial.cpp ${CMAKE_SOURCE_DIR}/src/parallel/comm_serial.cpp)
+add_executable(test_comm_serial test_comm_serial.cpp ${CMAKE_SOURCE_DIR}/src/parallel/comm_serial.cpp
+                                ${CMAKE_SOURCE_DIR}/src/parallel/hdf5_ranks_none.cpp)
 target_include_directories(test_comm_serial PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(test_comm_serial PRIVATE ksph_hdf5)
 add_test(NAME comm.one_rank_collectives COMMAND test_comm_serial)
 set_tests_properties(comm.one_rank_collectives PROPERTIES LABELS "fast")

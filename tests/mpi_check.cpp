@@ -104,30 +104,61 @@ int run(const InitialConditions<Dim>& ic, const PhysicsOptions& o, int steps, co
   return 0;
 }
 
-// Neighbour counts of the first density pass against brute force (periodic box, jittered, adaptive h).
-int neighbours(const std::string& out) {
-  Box<3> b;
-  b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
-  auto ic = make_uniform_box<3>(b, 14, 1.0, 1.0, Placement::Jittered, 0.4, 5, 1.3);
+// Neighbour counts of the first density pass against brute force over every
+// pair and every image: the nearest periodic image, and on a wall axis the
+// mirror images across both walls (a particle's own mirror counts).
+template <int Dim, class K>
+int neighbours(const InitialConditions<Dim>& ic, const std::string& out, bool thin_slab = false) {
   PhysicsOptions o;
-  using K = WendlandC4<3>;
-  Simulation<3, K> sim(ic, o);
+  Simulation<Dim, K> sim(ic, o);
   const Comm& comm = Comm::world();
+  const Box<Dim> box = ic.box;
+  if (thin_slab) {  // 1D: the middle rank's particles span less than their neighbours' supports
+    const auto x = host_component(sim.particles(), Vector::Position, 0);
+    const auto h = host_scalar(sim.particles(), Scalar::SmoothingLength);
+    double lo = 1e300, hi = -1e300, hmax = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      lo = std::min(lo, x[i]), hi = std::max(hi, x[i]), hmax = std::max(hmax, h[i]);
+    const double reach = K::radius * comm.max(hmax);
+    std::printf("rank %d: %zu particles in [%.4f, %.4f] (width %.4f), largest support %.4f\n", comm.rank(),
+                x.size(), lo, hi, hi - lo, reach);
+    const bool thin = !x.empty() && hi - lo < reach;
+    if (comm.size() == 3 && !comm.any(comm.rank() == 1 && thin)) {
+      if (comm.root()) std::fprintf(stderr, "mpi_check: the middle rank does not hold a thin slab\n");
+      return 1;
+    }
+  }
   const auto all = gather_on_root(comm, sim.particles());
   if (!comm.root()) return 0;
-  const auto x = host_component(all, Vector::Position, 0), y = host_component(all, Vector::Position, 1),
-             z = host_component(all, Vector::Position, 2), h = host_scalar(all, Scalar::SmoothingLength),
-             nnb = host_scalar(all, Scalar::NeighborCount);
-  const std::size_t n = x.size();
+  std::vector<std::vector<double>> x(Dim);
+  for (int d = 0; d < Dim; ++d) x[d] = host_component(all, Vector::Position, d);
+  const auto h = host_scalar(all, Scalar::SmoothingLength), nnb = host_scalar(all, Scalar::NeighborCount);
+  const std::size_t n = h.size();
+  int images = 1;  // per wall axis: j itself and its mirrors across the lower and the upper wall
+  for (int d = 0; d < Dim; ++d) images *= box.wall[d] ? 3 : 1;
   long bad = 0;
-  auto wrap = [](double d) { return d - std::floor(d + 0.5); };
   for (std::size_t i = 0; i < n; ++i) {
     const double R = K::radius * h[i];
     long c = 0;
-    for (std::size_t j = 0; j < n; ++j) {
-      const double dx = wrap(x[i] - x[j]), dy = wrap(y[i] - y[j]), dz = wrap(z[i] - z[j]);
-      c += j != i && dx * dx + dy * dy + dz * dz < R * R;  // the count leaves out i itself
-    }
+    for (std::size_t j = 0; j < n; ++j)
+      for (int img = 0; img < images; ++img) {
+        double r2 = 0.0;
+        bool mirrored = false;
+        for (int d = 0, code = img; d < Dim; ++d) {
+          double xj = x[d][j];
+          if (box.wall[d]) {
+            const int k = code % 3;
+            code /= 3;
+            if (k == 1) xj = 2 * box.lo[d] - xj;
+            if (k == 2) xj = 2 * (box.lo[d] + box.extent[d]) - xj;
+            mirrored = mirrored || k != 0;
+          }
+          double dx = x[d][i] - xj;
+          if (box.periodic[d]) dx -= box.extent[d] * std::floor(dx / box.extent[d] + 0.5);
+          r2 += dx * dx;
+        }
+        c += (j != i || mirrored) && r2 < R * R;  // the count leaves out i itself
+      }
     if (c != std::lround(nnb[i])) {
       if (bad < 5)
         std::fprintf(stderr, "particle %zu: %ld neighbours by brute force, %g found\n", i, c, nnb[i]);
@@ -141,7 +172,32 @@ int neighbours(const std::string& out) {
 
 int run_case(const std::string& name, const std::string& out) {
   PhysicsOptions o;
-  if (name == "neighbours") return neighbours(out);
+  if (name == "neighbours") {  // periodic box, jittered, adaptive h
+    Box<3> b;
+    b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
+    return neighbours<3, WendlandC4<3>>(
+        make_uniform_box<3>(b, 14, 1.0, 1.0, Placement::Jittered, 0.4, 5, 1.3), out);
+  }
+  if (name == "neighbours_walls") {  // periodic in x and y, walls in z
+    Box<3> b;
+    b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, false}, b.wall = {false, false, true};
+    return neighbours<3, CubicSpline<3>>(
+        make_uniform_box<3>(b, 14, 1.0, 1.0, Placement::Jittered, 0.4, 6, 1.2348), out);
+  }
+  if (name == "neighbours_slab") {  // walls; a dense layer the middle of three ranks holds alone
+    Box<1> b;
+    b.lo = {0.0}, b.extent = {1.0}, b.wall = {true};
+    InitialConditions<1> ic{b};
+    const int sparse = 60, dense = 60;
+    for (int i = 0; i < sparse; ++i) {  // spacing 1/60 outside the layer
+      const double x = (i + 0.5) / sparse;
+      if (x > 0.44 && x < 0.48) continue;
+      ic.add({x}, {0.0}, 1.0 / sparse, 1.0, 1.0, 1.2 / sparse);
+    }
+    for (int i = 0; i < dense; ++i)  // [0.45, 0.47]: 30x the density
+      ic.add({0.45 + (i + 0.5) * 0.02 / dense}, {0.0}, 0.02 / dense, 1.0, 1.0, 1.2 * 0.02 / dense);
+    return neighbours<1, CubicSpline<1>>(ic, out, true);
+  }
   if (name == "sod1d" || name == "sod1d_steps") {  // walls at both ends
     ShockTubeSetup s;
     s.n_left = 200;

@@ -6,7 +6,9 @@ particles on 2 ranks as on 1 (matched by id: rank 0 writes the ranks'
 particles in rank order); a restart continues on another rank count to the
 same final state; a bad state or a failed write stops every rank with one
 message and a non-zero exit; individual time steps restart on another rank
-count to the same particles too.
+count to the same particles too. With parallel HDF5 (KSPH_TEST_PARALLEL_HDF5=1)
+every rank writes its own rows of each snapshot, rank after rank: the same
+layout rank 0 writes from the gathered set.
 """
 import json
 import os
@@ -89,6 +91,10 @@ def test_three_ranks_and_restart_on_other_rank_counts(tmp):
     runs = run_on((1, 3), scene, args, tmp)
     final1 = os.path.join(runs[1], "snapshot_0006.h5")
     expect_same_particles(final1, os.path.join(runs[3], "snapshot_0006.h5"), "sod_2d: 3 ranks vs 1")
+    # with parallel HDF5 the ranks wrote their own rows of each snapshot (else rank 0, gathered)
+    writers = json.load(open(os.path.join(runs[3], "summary.json"))).get("snapshot_writers")
+    want = "every rank (parallel HDF5)" if os.environ.get("KSPH_TEST_PARALLEL_HDF5") == "1" else "rank 0"
+    expect(writers == want, f"summary.json: snapshot_writers {writers!r}, this build: {want!r}")
     for src, dst in ((3, 2), (1, 3), (3, 1)):
         mid = restart_from_copy(runs[src], 3, dst, tmp, f"restart_{src}_to_{dst}")
         if mid:

@@ -13,6 +13,7 @@
 #include "app/run_scene.hpp"
 #include "app/wait_policy.hpp"
 #include "core/kokkos_args.hpp"
+#include "io/output_file.hpp"
 #include "parallel/comm.hpp"
 
 int main(int argc, char** argv) {
@@ -90,12 +91,15 @@ int main(int argc, char** argv) {
   } catch (const ksph::RunFailure& e) {  // found by every rank together
     if (comm.root()) std::fprintf(stderr, "ksph: error: %s\n", e.what());
     return 1;
-  } catch (const std::exception& e) {  // perhaps one rank's alone: stop them all
-    if (comm.distributed()) {
+  } catch (const std::exception& e) {
+    // perhaps one rank's alone: stop them all (a file the ranks wrote together
+    // failed on every rank: each stops here)
+    const auto* output = dynamic_cast<const ksph::OutputError*>(&e);
+    if (comm.distributed() && !(output && output->every_rank)) {
       std::fprintf(stderr, "ksph: error: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
       comm.abort(1);
     }
-    std::fprintf(stderr, "ksph: error: %s\n", e.what());
+    if (comm.root()) std::fprintf(stderr, "ksph: error: %s\n", e.what());
     return 1;
   }
 }

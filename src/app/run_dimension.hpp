@@ -60,6 +60,9 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, const 
   j.add("dimension", Sim::Particles::dim);
   j.add("particles", n);
   j.add("ranks", Comm::world().size());
+  j.add("snapshot_writers", Comm::world().distributed() && h5::ranks_write_together()
+                                ? std::string("every rank (parallel HDF5)")
+                                : std::string("rank 0"));
   j.add("time", s.time());
   j.add("steps", steps);
   j.add("total_steps", s.steps());
@@ -150,15 +153,24 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     }
   }
   auto& s = *sim;
-  // Several ranks: every rank steps its own particles; rank 0 alone writes,
-  // from every rank's particles gathered (each rank takes part in the gather).
+  // Several ranks: every rank steps its own particles. Snapshots: with parallel
+  // HDF5 every rank writes its own rows of the one file (collective writes);
+  // without it rank 0 writes every rank's particles, gathered. Every other file
+  // is rank 0's.
   const Comm& comm = Comm::world();
   const bool root = comm.root();
+  const bool together = comm.distributed() && h5::ranks_write_together();
+  const Comm* writers = together ? &comm : nullptr;
   auto on_root_with_all = [&](const ParticleSet<Dim>& local, const auto& f) {
     if (!comm.distributed()) return f(local);
     const ParticleSet<Dim> all = gather_on_root(comm, local);
     if (root) f(all);
   };
+  auto for_snapshot = [&](const ParticleSet<Dim>& local, const auto& f) {
+    if (together) return f(local);
+    on_root_with_all(local, f);
+  };
+  const long n_all = s.global_size();
   const auto fields = snapshot_fields(s.particles());
   const std::string out_s = out;
   std::string overrides;
@@ -170,14 +182,15 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     const std::string name = snapshot_name(next_snapshot++);
     const std::string path = (fs::path(out_s) / name).string();
     write_snapshot(path, particles, s.box(), scene.physics,
-                   SnapshotInfo{time, steps, last_dt, doc.text(), scene.name, overrides, start.units});
-    entries.push_back({name, time, particles.size()});
-    write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
+                   SnapshotInfo{time, steps, last_dt, doc.text(), scene.name, overrides, start.units},
+                   "snapshot", writers);
+    entries.push_back({name, time, static_cast<std::size_t>(n_all)});
+    if (root) write_xdmf((fs::path(out_s) / "snapshots.xmf").string(), entries, fields);
     return path;
   };
-  LastGoodState last_good(out, scene.last_good_every, scene.last_good_seconds);
+  LastGoodState last_good(out, scene.last_good_every, scene.last_good_seconds, root);
   auto write_state = [&] {
-    on_root_with_all(s.particles(), [&](const ParticleSet<Dim>& all) {
+    for_snapshot(s.particles(), [&](const ParticleSet<Dim>& all) {
       last_good.snapshot_coming();
       last_good.snapshot_written(write_output(all, s.time(), s.steps(), s.last_dt()), s.time(), s.steps());
     });
@@ -191,7 +204,6 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   } else {
     last_good.snapshot_written(req.restart, s.time(), s.steps());
   }
-  const long n_all = s.global_size();
   if (root)
     std::fprintf(stderr,
                  "ksph: %s (%s, %dD): %ld particles%s, %zu bytes/particle, t %.4g -> %.4g, output in %s\n",
@@ -228,12 +240,12 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
         if (comm.distributed()) keep = comm.max(keep ? 1.0 : 0.0) > 0.0;
         if (keep) {
           auto scope = s.times().time(Phase::Output);
-          on_root_with_all(sm.particles(), [&](const ParticleSet<Dim>& all) {
+          for_snapshot(sm.particles(), [&](const ParticleSet<Dim>& all) {
             last_good.keep(sm.time(), sm.steps(), [&](const std::string& path) {
               write_snapshot(
                   path, all, sm.box(), scene.physics,
                   SnapshotInfo{sm.time(), sm.steps(), sm.last_dt(), doc.text(), scene.name, overrides},
-                  "last_good");
+                  "last_good", writers);
             });
           });
         }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "parallel/hdf5_ranks.hpp"
+
 namespace ksph::h5 {
 
 // HDF5 1.10's exit handler crashes on a file whose close failed (a full disk:
@@ -49,11 +51,13 @@ inline void quiet_errors() {
   (void)done;
 }
 
-// A new file whose close also closes anything still open in it.
-inline hid_t create_file(const std::string& path) {
+// A new file whose close also closes anything still open in it; all_ranks:
+// every rank creates it together and writes its own rows (parallel/hdf5_ranks.hpp).
+inline hid_t create_file(const std::string& path, bool all_ranks = false) {
   quiet_errors();
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list");
   check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG), "set close degree");
+  if (all_ranks) open_on_all_ranks(fapl.id());
   return H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
 }
 
@@ -119,18 +123,40 @@ inline std::string read_string_attribute(hid_t obj, const std::string& name) {
   return s;
 }
 
-// rows x cols dataset (cols == 1 writes a 1-D dataset).
+// This process's rows [first, first + rows) of a dataset of `total` rows: all
+// of them, or one rank's share of a file every rank writes together (then
+// `transfer` is a collective transfer list and every rank calls each write).
+struct RowSlab {
+  hsize_t first = 0, rows = 0, total = 0;
+  hid_t transfer = H5P_DEFAULT;
+  static RowSlab whole(hsize_t n) { return {0, n, n, H5P_DEFAULT}; }
+};
+
+// total x cols dataset (cols == 1 writes a 1-D dataset); data holds this process's rows.
+template <class T>
+void write_rows(hid_t group, const std::string& name, const std::vector<T>& data, const RowSlab& slab,
+                hsize_t cols) {
+  const int rank = cols == 1 ? 1 : 2;
+  const hsize_t dims[2] = {slab.total, cols}, mine[2] = {slab.rows, cols}, start[2] = {slab.first, 0};
+  Handle file_space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create dataspace");
+  Handle set(H5Dcreate2(group, name.c_str(), native_type<T>(), file_space.id(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT),
+             H5Dclose, "create dataset " + name);
+  if (slab.total * cols == 0) return;
+  Handle memory_space(H5Screate_simple(rank, mine, nullptr), H5Sclose, "create dataspace");
+  if (slab.rows == 0) {  // a rank with no particle still takes part in a collective write
+    check(H5Sselect_none(file_space.id()), "select rows");
+    check(H5Sselect_none(memory_space.id()), "select rows");
+  } else {
+    check(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start, nullptr, mine, nullptr), "select rows");
+  }
+  check(H5Dwrite(set.id(), native_type<T>(), memory_space.id(), file_space.id(), slab.transfer, data.data()),
+        "write dataset " + name);
+}
 template <class T>
 void write_dataset(hid_t group, const std::string& name, const std::vector<T>& data, hsize_t rows,
                    hsize_t cols) {
-  const hsize_t dims[2] = {rows, cols};
-  Handle space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose, "create dataspace");
-  Handle set(
-      H5Dcreate2(group, name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-      H5Dclose, "create dataset " + name);
-  if (rows * cols > 0)
-    check(H5Dwrite(set.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
-          "write dataset " + name);
+  write_rows<T>(group, name, data, RowSlab::whole(rows), cols);
 }
 template <class T>
 std::vector<T> read_dataset(hid_t group, const std::string& name) {

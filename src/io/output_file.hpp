@@ -24,7 +24,11 @@
 namespace ksph {
 
 struct OutputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  // every_rank: a file all ranks wrote together failed, and every rank knows
+  // (rank 0 reports it); otherwise perhaps this process alone saw it.
+  explicit OutputError(const std::string& what, bool every_rank = false)
+      : std::runtime_error(what), every_rank(every_rank) {}
+  bool every_rank;
 };
 
 // The cause of a failed write, when the system said one.

@@ -6,6 +6,10 @@
 // name, checked through close, fsync'ed and renamed (io/output_file.hpp): an
 // interrupted run or a full disk never leaves a truncated snapshot under a
 // final name, and a failed write removes its temporary file.
+//
+// On several ranks with parallel HDF5 (parallel/hdf5_ranks.hpp) every rank
+// writes its own particles as rows of the same datasets, rank after rank, in
+// collective writes; rank 0 commits the file once every rank has closed it.
 #include <cerrno>
 #include <cstdio>
 #include <sstream>
@@ -18,6 +22,7 @@
 #include "io/hdf5_file.hpp"
 #include "io/output_file.hpp"
 #include "io/particle_file.hpp"
+#include "parallel/comm.hpp"
 #include "physics/eos.hpp"
 #include "sim/host_copy.hpp"
 
@@ -62,15 +67,23 @@ inline std::string disk_cause(int e) {
 template <int Dim, class Space>
 void write_snapshot_file(const std::string& path, const std::string& tmp, const ParticleSet<Dim, Space>& ps,
                          const Box<Dim>& box, const PhysicsOptions& opt, const SnapshotInfo& info,
-                         const std::string& fault_kind) {
+                         const std::string& fault_kind, const Comm* ranks) {
   const std::size_t n = ps.size();
-  h5::Handle file(h5::create_file(tmp), H5Fclose, "create " + tmp);
+  h5::RowSlab slab = h5::RowSlab::whole(n);
+  if (ranks) {
+    slab.first = static_cast<hsize_t>(ranks->sum_before(static_cast<long>(n)));
+    slab.total = static_cast<hsize_t>(ranks->sum(static_cast<long>(n)));
+  }
+  h5::Handle transfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "create transfer list");
+  if (ranks) h5::write_collectively(transfer.id());
+  slab.transfer = transfer.id();
+  h5::Handle file(h5::create_file(tmp, ranks != nullptr), H5Fclose, "create " + tmp);
   {
     {
       h5::Handle header(H5Gcreate2(file.id(), "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                         "create /Header");
       const hid_t g = header.id();
-      write_gadget_header<Dim>(g, box, n, info.time);
+      write_gadget_header<Dim>(g, box, slab.total, info.time);
       h5::write_attribute<double>(g, "Redshift", 0.0);
       h5::write_attribute<double>(g, "Omega0", 0.0);
       h5::write_attribute<double>(g, "OmegaLambda", 0.0);
@@ -93,7 +106,7 @@ void write_snapshot_file(const std::string& path, const std::string& tmp, const 
         const auto c = host_component(ps, static_cast<Vector>(v), d);
         for (std::size_t i = 0; i < n; ++i) data[3 * i + d] = c[i];
       }
-      h5::write_dataset<double>(part.id(), std::string(kVectorNames[v]), data, n, 3);
+      h5::write_rows<double>(part.id(), std::string(kVectorNames[v]), data, slab, 3);
     }
     // The step ends with the corrected u (or A); pressure is written from it,
     // so P = EOS(rho, u) holds in the file (the solver recomputes P anyway).
@@ -108,16 +121,16 @@ void write_snapshot_file(const std::string& path, const std::string& tmp, const 
       auto values = host_scalar(ps, static_cast<Scalar>(s));
       if (static_cast<Scalar>(s) == Scalar::Pressure)
         for (std::size_t i = 0; i < n; ++i) values[i] = eos.pressure(rho[i], thermal[i]);
-      h5::write_dataset<double>(part.id(), std::string(kScalarNames[s]), values, n, 1);
+      h5::write_rows<double>(part.id(), std::string(kScalarNames[s]), values, slab, 1);
     }
     if (!ps.has(Scalar::InternalEnergy)) {  // derived for the entropy and isothermal formulations
       std::vector<double> u(n);
       for (std::size_t i = 0; i < n; ++i) u[i] = eos.internal_energy(rho[i], thermal[i]);
-      h5::write_dataset<double>(part.id(), "InternalEnergy", u, n, 1);
+      h5::write_rows<double>(part.id(), "InternalEnergy", u, slab, 1);
     }
     const auto ids = host_ids(ps);
-    h5::write_dataset<std::uint64_t>(part.id(), "ParticleIDs",
-                                     std::vector<std::uint64_t>(ids.begin(), ids.end()), n, 1);
+    h5::write_rows<std::uint64_t>(part.id(), "ParticleIDs",
+                                  std::vector<std::uint64_t>(ids.begin(), ids.end()), slab, 1);
   }
   // HDF5 may hold data and metadata in its caches until here: flush and close are checked too
   h5::check(H5Fflush(file.id(), H5F_SCOPE_LOCAL), "flush " + tmp);
@@ -126,23 +139,33 @@ void write_snapshot_file(const std::string& path, const std::string& tmp, const 
 
 }  // namespace detail
 
+// ranks: every rank of a distributed run writes its particles into this one
+// file together (every rank calls it); nullptr: this process writes them all.
 template <int Dim, class Space>
 void write_snapshot(const std::string& path, const ParticleSet<Dim, Space>& ps, const Box<Dim>& box,
                     const PhysicsOptions& opt, const SnapshotInfo& info,
-                    const std::string& fault_kind = "snapshot") {
+                    const std::string& fault_kind = "snapshot", const Comm* ranks = nullptr) {
+  if (ranks && !ranks->distributed()) ranks = nullptr;
   const std::string tmp = path + ".tmp";
+  std::string error;
   try {
     errno = 0;
-    detail::write_snapshot_file(path, tmp, ps, box, opt, info, fault_kind);
-  } catch (const OutputError&) {
-    std::remove(tmp.c_str());
-    throw;
+    detail::write_snapshot_file(path, tmp, ps, box, opt, info, fault_kind, ranks);
+  } catch (const OutputError& e) {
+    error = e.what();
   } catch (const std::exception& e) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw OutputError("cannot write " + path + ": " + e.what() + detail::disk_cause(err));
+    error = "cannot write " + path + ": " + e.what() + detail::disk_cause(errno);
   }
-  commit_file(tmp, path);
+  // Every rank learns whether any rank failed (and all have closed the file
+  // before rank 0 renames it).
+  const bool failed = ranks ? ranks->any(!error.empty()) : !error.empty();
+  const bool names_files = !ranks || ranks->root();
+  if (failed) {
+    if (names_files) std::remove(tmp.c_str());
+    throw OutputError(error.empty() ? "cannot write " + path + ": another rank's write failed" : error,
+                      ranks != nullptr);
+  }
+  if (names_files) commit_file(tmp, path);
 }
 
 // Reads a snapshot back into a particle set allocated with the physics' fields.

@@ -23,6 +23,8 @@ class Comm {
   long sum(long v) const;
   bool any(bool v) const { return sum(static_cast<long>(v)) > 0; }
   void sum(std::vector<long>& v) const;  // element-wise, in place
+  // The sum of v over the ranks before this one (0 on rank 0): where a rank's rows start.
+  long sum_before(long v) const;
 
   // counts_to[r] values for rank r -> counts_from[r] values from rank r.
   void exchange_counts(const std::vector<long>& counts_to, std::vector<long>& counts_from) const;

@@ -73,6 +73,13 @@ void Comm::sum(std::vector<long>& v) const {
                 MPI_COMM_WORLD);
 }
 
+long Comm::sum_before(long v) const {
+  if (size_ == 1) return 0;
+  long out = 0;
+  MPI_Exscan(&v, &out, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+  return rank_ == 0 ? 0 : out;  // MPI leaves rank 0's result undefined
+}
+
 void Comm::exchange_counts(const std::vector<long>& to, std::vector<long>& from) const {
   from.assign(size_, 0);
   if (size_ == 1) {

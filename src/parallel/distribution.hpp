@@ -13,7 +13,7 @@
 //   refresh      the ghosts take their owners' new values of some fields
 //   drop_ghosts  back to the owned particles, in their cell order
 //
-// Messages go through host buffers (parallel/comm.hpp); rows keep the
+// Messages are rows of doubles (parallel/comm.hpp); rows keep the
 // sender's slot order, so what arrives never depends on timing.
 #include <algorithm>
 #include <string>
@@ -27,16 +27,24 @@
 namespace ksph {
 
 namespace detail {
+// The domain cell of particles 0..count-1, on the host.
 template <int Dim, class Space>
-IndexView<Space> domain_cells(const CoordView<Dim, Space>& x, int n, const DomainGrid<Dim>& g) {
-  IndexView<Space> c(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::cell"), std::max(1, n));
+std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, const DomainGrid<Dim>& g) {
+  IndexView<Space> c(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::cell"), std::max(1, count));
   Kokkos::parallel_for(
-      "ksph::dist::domain_cell", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+      "ksph::dist::domain_cell", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
         double p[Dim];
-        for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
-        c(i) = g.cell(p);
+        for (int d = 0; d < Dim; ++d) p[d] = x(k, d);
+        c(k) = g.cell(p);
       });
-  return c;
+  auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c);
+  return std::vector<int>(hc.data(), hc.data() + count);
+}
+// Particles per domain cell.
+inline std::vector<long> cell_counts(const std::vector<int>& cells, int domain_cells) {
+  std::vector<long> w(domain_cells, 0);
+  for (int c : cells) ++w[c];
+  return w;
 }
 template <class Space>
 IndexView<Space> to_device(const std::vector<int>& v, const char* name) {
@@ -95,7 +103,6 @@ class Distribution {
   const Comm& comm() const { return comm_; }
   const DomainMap<Dim, Space>& map() const { return map_; }
   int owned_count() const { return n_own_; }
-  int ghost_count() const { return n_ghost_; }
   long global_count(const Particles& ps) const {
     return comm_.sum(static_cast<long>(has_ghosts_ ? n_own_ : static_cast<int>(ps.size())));
   }
@@ -111,15 +118,11 @@ class Distribution {
   // Every rank holds the same particles: cut by their count, keep one's own.
   void keep_owned(Particles& ps) {
     const int n = static_cast<int>(ps.size());
-    const auto cell = detail::domain_cells<Dim, Space>(ps.position(), n, map_.grid());
-    auto hc = Kokkos::create_mirror_view(cell);
-    Kokkos::deep_copy(hc, cell);
-    std::vector<long> weights(map_.cells(), 0);
-    for (int i = 0; i < n; ++i) ++weights[hc(i)];
-    map_.cut(weights);
+    const auto hc = cells_of(ps, n);
+    map_.cut(detail::cell_counts(hc, map_.cells()));
     std::vector<int> keep;
     for (int i = 0; i < n; ++i)
-      if (map_.owners()[hc(i)] == comm_.rank()) keep.push_back(i);
+      if (map_.owners()[hc[i]] == comm_.rank()) keep.push_back(i);
     compact(ps, keep);
     n_own_ = static_cast<int>(ps.size());
   }
@@ -127,13 +130,11 @@ class Distribution {
   // After a drift: particles that left this rank's cells go to their new owners.
   void migrate(Particles& ps) {
     const int n = static_cast<int>(ps.size());
-    const auto cell = detail::domain_cells<Dim, Space>(ps.position(), n, map_.grid());
-    auto hc = Kokkos::create_mirror_view(cell);
-    Kokkos::deep_copy(hc, cell);
+    const auto hc = cells_of(ps, n);
     std::vector<std::vector<int>> to(comm_.size());
     std::vector<int> stay;
     for (int i = 0; i < n; ++i) {
-      const int r = map_.owners()[hc(i)];
+      const int r = map_.owners()[hc[i]];
       (r == comm_.rank() ? stay : to[r]).push_back(i);
     }
     std::vector<int> send;
@@ -154,21 +155,17 @@ class Distribution {
 
   // Cuts the curve again when the most loaded rank holds more than `threshold`
   // times the mean particle count, and moves the particles to their new owners.
+  // Called where every particle sits in its owner's cells (after migrate or
+  // keep_owned), so a rank's load is its own count: two numbers per rank on the
+  // way, the per-cell histogram only for a re-cut.
   // (Ownership never changes the particles' values, so a re-cut changes no result.)
   bool rebalance(Particles& ps, double threshold) {
-    const int n = static_cast<int>(ps.size());
-    const auto cell = detail::domain_cells<Dim, Space>(ps.position(), n, map_.grid());
-    auto hc = Kokkos::create_mirror_view(cell);
-    Kokkos::deep_copy(hc, cell);
-    std::vector<long> weights(map_.cells(), 0);
-    for (int i = 0; i < n; ++i) ++weights[hc(i)];
+    const long mine = static_cast<long>(ps.size());
+    const long total = comm_.sum(mine);
+    const double most = comm_.max(static_cast<double>(mine));
+    if (total == 0 || most <= threshold * static_cast<double>(total) / comm_.size()) return false;
+    std::vector<long> weights = detail::cell_counts(cells_of(ps, static_cast<int>(mine)), map_.cells());
     comm_.sum(weights);
-    std::vector<long> load(comm_.size(), 0);
-    long total = 0;
-    for (int c = 0; c < map_.cells(); ++c) load[map_.owners()[c]] += weights[c], total += weights[c];
-    const double mean = static_cast<double>(total) / comm_.size();
-    const long most = *std::max_element(load.begin(), load.end());
-    if (total == 0 || most <= threshold * mean) return false;
     map_.cut(weights);
     migrate(ps);
     ++recuts_;
@@ -181,14 +178,12 @@ class Distribution {
   void add_ghosts(Particles& ps, double width) {
     n_own_ = static_cast<int>(ps.size());
     map_.set_halo_width(width);
-    const auto cell = detail::domain_cells<Dim, Space>(ps.position(), n_own_, map_.grid());
-    auto hc = Kokkos::create_mirror_view(cell);
-    Kokkos::deep_copy(hc, cell);
+    const auto hc = cells_of(ps, n_own_);
     const auto& off = map_.halo_offsets();
     const auto& ranks = map_.halo_ranks();
     std::vector<std::vector<int>> to(comm_.size());
     for (int i = 0; i < n_own_; ++i)
-      for (int k = off[hc(i)]; k < off[hc(i) + 1]; ++k) to[ranks[k]].push_back(i);
+      for (int k = off[hc[i]]; k < off[hc[i] + 1]; ++k) to[ranks[k]].push_back(i);
     send_.clear();
     rows_to_.assign(comm_.size(), 0);
     for (int r = 0; r < comm_.size(); ++r) {
@@ -223,21 +218,35 @@ class Distribution {
   // slot -> 1 where this rank owns the particle, 0 for a ghost (after locate()).
   const IndexView<Space>& owned_flags() const { return owned_flag_; }
 
-  // The ghosts take their owners' values of these per-particle Views (1D, after locate()).
+  // The ghosts take their owners' values of these per-particle Views (1D,
+  // after locate()), all in one message.
   template <class... Views>
   void refresh(const Views&... views) {
-    constexpr int cols = sizeof...(Views);
-    const int sent = static_cast<int>(send_.size());
-    RecordBuffer<Space> out(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::refresh_out"),
-                            std::max(1, sent), cols);
-    int col = 0;
-    (detail::pack_column<Space>(views, send_slots_, sent, out, col++), ...);
-    RecordBuffer<Space> in(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::refresh_in"),
-                           std::max(1, n_ghost_), cols);
-    transfer(out, rows_to_, in, rows_from_, cols);
-    col = 0;
-    (detail::unpack_column<Space>(views, ghost_slots_, 0, n_ghost_, in, col++), ...);
-    refreshed_values_ += static_cast<long>(n_ghost_) * cols;
+    refresh_columns(
+        static_cast<int>(sizeof...(Views)),
+        [&](const RecordBuffer<Space>& out, int sent) {
+          int col = 0;
+          (detail::pack_column<Space>(views, send_slots_, sent, out, col++), ...);
+        },
+        [&](const RecordBuffer<Space>& in) {
+          int col = 0;
+          (detail::unpack_column<Space>(views, ghost_slots_, 0, n_ghost_, in, col++), ...);
+        });
+  }
+  // The same for a list of Views of one type chosen at run time.
+  template <class View>
+  void refresh(const std::vector<View>& views) {
+    if (views.empty()) return;
+    refresh_columns(
+        static_cast<int>(views.size()),
+        [&](const RecordBuffer<Space>& out, int sent) {
+          for (std::size_t c = 0; c < views.size(); ++c)
+            detail::pack_column<Space>(views[c], send_slots_, sent, out, static_cast<int>(c));
+        },
+        [&](const RecordBuffer<Space>& in) {
+          for (std::size_t c = 0; c < views.size(); ++c)
+            detail::unpack_column<Space>(views[c], ghost_slots_, 0, n_ghost_, in, static_cast<int>(c));
+        });
   }
 
   // Back to the owned particles, keeping their order.
@@ -249,12 +258,32 @@ class Distribution {
     has_ghosts_ = located_ = false;
   }
 
-  // Totals over the run on this rank: particles sent away, ghost rows received, ghost values refreshed.
+  // Totals over the run on this rank: particles sent away, ghost rows received,
+  // ghost values refreshed and the refresh messages' all-to-alls.
   long migrated() const { return migrated_; }
   long ghost_rows() const { return ghost_rows_; }
   long refreshed_values() const { return refreshed_values_; }
+  long refreshes() const { return refreshes_; }
 
  private:
+  std::vector<int> cells_of(const Particles& ps, int count) const {
+    return detail::host_domain_cells<Dim, Space>(ps.position(), count, map_.grid());
+  }
+
+  template <class Pack, class Unpack>
+  void refresh_columns(int cols, const Pack& pack, const Unpack& unpack) {
+    const int sent = static_cast<int>(send_.size());
+    RecordBuffer<Space> out(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::refresh_out"),
+                            std::max(1, sent), cols);
+    pack(out, sent);
+    RecordBuffer<Space> in(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::refresh_in"),
+                           std::max(1, n_ghost_), cols);
+    transfer(out, rows_to_, in, rows_from_, cols);
+    unpack(in);
+    refreshed_values_ += static_cast<long>(n_ghost_) * cols;
+    ++refreshes_;
+  }
+
   static void grow(IndexView<Space>& v, int n, const char* name) {
     if (static_cast<int>(v.extent(0)) < std::max(1, n))
       v = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
@@ -279,16 +308,29 @@ class Distribution {
     return static_cast<int>(got);
   }
 
+  // Host memory goes to MPI as it is; device memory through host copies, or
+  // directly where the MPI reads device memory (KSPH_MPI_DEVICE_BUFFERS).
   void transfer(const RecordBuffer<Space>& out, const std::vector<long>& rows_to,
                 const RecordBuffer<Space>& in, const std::vector<long>& rows_from, int cols) const {
-    auto ho = Kokkos::create_mirror_view(out);
-    Kokkos::deep_copy(ho, out);
-    auto hi = Kokkos::create_mirror_view(in);
     std::vector<long> to(rows_to), from(rows_from);
     for (auto& c : to) c *= cols;
     for (auto& c : from) c *= cols;
-    comm_.alltoallv(ho.data(), to, hi.data(), from);
-    Kokkos::deep_copy(in, hi);
+#ifdef KSPH_MPI_DEVICE_BUFFERS
+    constexpr bool direct = true;
+#else
+    constexpr bool direct =
+        Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Space::memory_space>::accessible;
+#endif
+    if constexpr (direct) {
+      Kokkos::fence();  // the packing kernels have written `out`
+      comm_.alltoallv(out.data(), to, in.data(), from);
+    } else {
+      auto ho = Kokkos::create_mirror_view(out);
+      Kokkos::deep_copy(ho, out);
+      auto hi = Kokkos::create_mirror_view(in);
+      comm_.alltoallv(ho.data(), to, hi.data(), from);
+      Kokkos::deep_copy(in, hi);
+    }
   }
 
   // Keeps particles keep[0..] (ascending) as 0..k-1.
@@ -310,7 +352,7 @@ class Distribution {
   std::vector<int> send_;
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_;
-  long migrated_ = 0, ghost_rows_ = 0, refreshed_values_ = 0, recuts_ = 0;
+  long migrated_ = 0, ghost_rows_ = 0, refreshed_values_ = 0, refreshes_ = 0, recuts_ = 0;
 };
 
 }  // namespace ksph

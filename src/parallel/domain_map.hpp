@@ -123,7 +123,6 @@ class DomainMap {
     halo_offsets_ = offsets;
     halo_ranks_ = list;
   }
-  double halo_width() const { return halo_width_; }
   // ranks (ascending) that take the particles of domain cell c as ghosts
   const std::vector<int>& halo_offsets() const { return halo_offsets_; }
   const std::vector<int>& halo_ranks() const { return halo_ranks_; }

@@ -10,6 +10,10 @@
 //   conductivity  alpha_D (the SPHENIX conductivity switch)
 // After the density pass it also checks that no owned particle's support
 // outgrew the halo (then the caller widens it and evaluates again).
+#include <type_traits>
+#include <utility>
+#include <vector>
+
 #include "parallel/distribution.hpp"
 #include "physics/iad.hpp"
 
@@ -39,8 +43,7 @@ struct GhostSync {
     return true;
   }
   void iad_done(const ParticleSet<Dim, Space>&, const IadMatrices<Dim, Space>& m) const {
-    for (int k = 0; k < Dim * Dim; ++k) dist->refresh(Kokkos::subview(m.C, Kokkos::ALL, k));
-    dist->refresh(m.ok);
+    refresh_iad(m, std::make_index_sequence<Dim * Dim>{});
   }
   void switch_done(const ParticleSet<Dim, Space>& ps) const {
     refresh_if(ps, {Scalar::ViscosityAlpha, Scalar::AlphaRate});
@@ -52,9 +55,16 @@ struct GhostSync {
   static double global_max(double v) { return Comm::world().max(v); }
 
  private:
+  // One message per phase: every field the phase made, side by side.
   void refresh_if(const ParticleSet<Dim, Space>& ps, std::initializer_list<Scalar> fields) const {
+    std::vector<std::decay_t<decltype(ps.scalar(Scalar::Density))>> views;
     for (Scalar f : fields)
-      if (ps.has(f)) dist->refresh(ps.scalar(f));
+      if (ps.has(f)) views.push_back(ps.scalar(f));
+    dist->refresh(views);
+  }
+  template <std::size_t... K>
+  void refresh_iad(const IadMatrices<Dim, Space>& m, std::index_sequence<K...>) const {
+    dist->refresh(Kokkos::subview(m.C, Kokkos::ALL, static_cast<int>(K))..., m.ok);
   }
 };
 

@@ -26,8 +26,12 @@ namespace ksph {
 class LastGoodState {
  public:
   // every: steps between checkpoints (0: none); seconds: wall time between them (< 0: automatic).
-  LastGoodState(std::string folder, int every, double seconds)
-      : path_((std::filesystem::path(folder) / ".last_good.h5").string()), every_(every), seconds_(seconds) {
+  // names_files: this process removes and renames the files and reports (rank 0 of several).
+  LastGoodState(std::string folder, int every, double seconds, bool names_files = true)
+      : path_((std::filesystem::path(folder) / ".last_good.h5").string()),
+        every_(every),
+        seconds_(seconds),
+        names_files_(names_files) {
     since_ = Clock::now();
   }
 
@@ -68,7 +72,8 @@ class LastGoodState {
     try {
       write(path_);
     } catch (const OutputError& e) {
-      std::fprintf(stderr, "ksph: warning: %s; no more checkpoints of the last good state\n", e.what());
+      if (names_files_)
+        std::fprintf(stderr, "ksph: warning: %s; no more checkpoints of the last good state\n", e.what());
       every_ = 0;  // an older checkpoint stays complete under its name (io/output_file.hpp)
       return;
     }
@@ -94,7 +99,9 @@ class LastGoodState {
   }
 
   // The run finished: the checkpoint is not needed.
-  void discard() const { std::remove(path_.c_str()); }
+  void discard() const {
+    if (names_files_) std::remove(path_.c_str());
+  }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -103,7 +110,7 @@ class LastGoodState {
   double seconds_;
   double time_ = 0.0, last_write_ = 0.0, write_seconds_ = 0.0;
   long steps_ = -1, writes_ = 0;
-  bool checkpoint_newest_ = false;
+  bool checkpoint_newest_ = false, names_files_;
   Clock::time_point since_;
 };
 
