@@ -15,6 +15,7 @@
 #include <string>
 
 #include "core/kokkos_args.hpp"
+#include "parallel/distribution.hpp"
 #include "parallel/gather.hpp"
 #include "scene/shock_tube.hpp"
 #include "scene/uniform_box.hpp"
@@ -74,14 +75,18 @@ long write_state(const Sim& sim, const std::string& out, int steps) {
   return static_cast<long>(ids.size());
 }
 
-// steps global steps, or (individual steps) to time t_end.
+// What a case asks of the domain cuts besides the bitwise particles.
+enum class Cuts { Any, Recut, Balanced };
+
+// steps global steps, or (individual steps) to time t_end in `pieces` equal
+// intervals (each ends a block; the domains may be cut again between blocks).
 template <int Dim, class K>
 int run(const InitialConditions<Dim>& ic, const PhysicsOptions& o, int steps, const std::string& out,
-        bool need_recut = false, double t_end = 0.0) {
+        Cuts cuts = Cuts::Any, double t_end = 0.0, int pieces = 1) {
   Simulation<Dim, K> sim(ic, o);
   if (const char* e = std::getenv("MPI_CHECK_STEPS")) steps = std::atoi(e);  // to find where runs part
   if (o.individual_steps_active()) {
-    sim.advance_to(t_end);
+    for (int k = 1; k <= pieces; ++k) sim.advance_to(t_end * k / pieces);
     steps = static_cast<int>(sim.steps());
     sim.gather_step_counts();
     const StepCounts c = sim.step_counts();
@@ -93,11 +98,18 @@ int run(const InitialConditions<Dim>& ic, const PhysicsOptions& o, int steps, co
   }
   write_state(sim, out, steps);
   if (const auto* d = sim.distribution()) {
-    std::printf("rank %d: %d owned, %ld migrated, %ld ghost rows, %ld halo retries, %ld re-cuts\n",
-                Comm::world().rank(), d->owned_count(), d->migrated(), d->ghost_rows(), sim.halo_retries(),
-                d->recuts());
-    if (need_recut && d->recuts() == 0) {
-      std::fprintf(stderr, "mpi_check: the flow moved the particles but the domains were never cut again\n");
+    std::printf(
+        "rank %d: %d owned, %ld migrated, %ld ghost rows, %ld halo retries, %ld re-cuts, work imbalance "
+        "%.3f\n",
+        Comm::world().rank(), d->owned_count(), d->migrated(), d->ghost_rows(), sim.halo_retries(),
+        d->recuts(), d->imbalance());
+    if (cuts != Cuts::Any && d->recuts() == 0) {
+      std::fprintf(stderr, "mpi_check: the work moved but the domains were never cut again\n");
+      return 1;
+    }
+    // the cut follows the work (the blast's hot, often updated particles), not the particle count
+    if (cuts == Cuts::Balanced && d->imbalance() > kRecutImbalance) {
+      std::fprintf(stderr, "mpi_check: the most loaded rank holds %.3f x the mean work\n", d->imbalance());
       return 1;
     }
   }
@@ -170,8 +182,80 @@ int neighbours(const InitialConditions<Dim>& ic, const std::string& out, bool th
   return bad == 0 && n == ic.size() ? 0 : 1;
 }
 
+// The pairs each rank's force pass sweeps: owned-owned, owned-ghost and
+// ghost-ghost pairs within the larger support (a 3D periodic jittered box, the
+// ICs' h, the halo of a force evaluation). Every pair of the box must be found
+// once as owned-owned or on both ranks as owned-ghost: the halo holds every
+// partner. The census says what the half shell over owned and ghost
+// particles costs against a reverse halo (owned-ghost pairs once, no
+// ghost-ghost pair, one more message of reactions per force pass).
+int pair_census(const std::string& out) {
+  using K = CubicSpline<3>;
+  const char* e = std::getenv("MPI_CHECK_N");
+  const int side = e ? std::atoi(e) : 16;
+  Box<3> b;
+  b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
+  const auto ic = make_uniform_box<3>(b, side, 1.0, 1.0, Placement::Jittered, 0.3, 7, 1.2348);
+  PhysicsOptions o;
+  const Comm& comm = Comm::world();
+  auto wrap = [](double d) { return d - std::floor(d + 0.5); };
+  auto count = [&](const std::vector<std::vector<double>>& x, const std::vector<double>& h, std::size_t own,
+                   long (&c)[3]) {
+    const std::size_t n = h.size();
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        double r2 = 0.0;
+        for (int d = 0; d < 3; ++d) r2 += wrap(x[d][i] - x[d][j]) * wrap(x[d][i] - x[d][j]);
+        const double R = K::radius * std::max(h[i], h[j]);
+        if (r2 < R * R) ++c[(i >= own) + (j >= own)];
+      }
+  };
+  auto host = [](const ParticleSet<3>& ps, std::vector<std::vector<double>>& x, std::vector<double>& h) {
+    x.clear();
+    for (int d = 0; d < 3; ++d) x.push_back(host_component(ps, Vector::Position, d));
+    h = host_scalar(ps, Scalar::SmoothingLength);
+  };
+  ParticleSet<3> ps = upload<3, Kokkos::DefaultExecutionSpace>(ic, o);
+  std::vector<std::vector<double>> x;
+  std::vector<double> h;
+  long all[3] = {0, 0, 0};
+  if (comm.root()) {
+    host(ps, x, h);
+    count(x, h, h.size(), all);
+  }
+  long mine[3] = {0, 0, 0};
+  double hmax = 0.0;
+  for (double v : host_scalar(ps, Scalar::SmoothingLength)) hmax = std::max(hmax, v);
+  Distribution<3, Kokkos::DefaultExecutionSpace> dist(comm, b);
+  dist.keep_owned(ps);
+  const double width =
+      1.1 * K::radius * hmax + force_cell_grid<3, K>(b, hmax, ic.size()).width;  // as a force evaluation
+  dist.add_ghosts(ps, width);
+  host(ps, x, h);
+  count(x, h, static_cast<std::size_t>(dist.owned_count()), mine);
+  const long oo = comm.sum(mine[0]), og = comm.sum(mine[1]), gg = comm.sum(mine[2]);
+  const long ghosts = comm.sum(static_cast<long>(ps.size()) - dist.owned_count());
+  std::printf("rank %d: %d owned, %ld ghosts; pairs owned-owned %ld, owned-ghost %ld, ghost-ghost %ld\n",
+              comm.rank(), dist.owned_count(), static_cast<long>(ps.size()) - dist.owned_count(), mine[0],
+              mine[1], mine[2]);
+  if (!comm.root()) return 0;
+  const long swept = oo + og + gg, reverse = oo + og / 2;
+  std::printf("ranks=%d particles=%zu halo width %.4f: %ld ghosts (%.2f per particle); pairs in the box %ld; "
+              "swept over all ranks %ld (%.2fx), with a reverse halo %ld (%.2fx)\n",
+              comm.size(), ic.size(), width, ghosts, static_cast<double>(ghosts) / ic.size(), all[0], swept,
+              static_cast<double>(swept) / all[0], reverse, static_cast<double>(reverse) / all[0]);
+  std::ofstream(out) << swept << " " << reverse << "\n";
+  if (og % 2 != 0 || reverse != all[0]) {
+    std::fprintf(stderr, "mpi_check: %ld owned-owned + %ld / 2 owned-ghost pairs, but the box has %ld\n", oo, og,
+                 all[0]);
+    return 1;
+  }
+  return 0;
+}
+
 int run_case(const std::string& name, const std::string& out) {
   PhysicsOptions o;
+  if (name == "pair_census") return pair_census(out);
   if (name == "neighbours") {  // periodic box, jittered, adaptive h
     Box<3> b;
     b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
@@ -203,7 +287,7 @@ int run_case(const std::string& name, const std::string& out) {
     s.n_left = 200;
     auto ic = make_shock_tube<1>(s);
     o.individual_steps = name == "sod1d_steps";
-    return run<1, CubicSpline<1>>(ic, o, 60, out, false, 0.05);
+    return run<1, CubicSpline<1>>(ic, o, 60, out, Cuts::Any, 0.05);
   }
   if (name == "shear2d") {  // periodic in x, walls in y, Balsara, Morris-Monaghan alpha
     Box<2> b;
@@ -223,27 +307,31 @@ int run_case(const std::string& name, const std::string& out) {
     o.conductivity_switch = ConductivitySwitch::Sphenix;
     return run<2, WendlandC4<2>>(ic, o, 25, out);
   }
-  if (name == "sedov3d" || name == "sedov3d_steps") {  // periodic box, energy in the centre
+  // periodic box, energy in the centre (_offcentre: at z = 0.25, inside the lower half that a
+  // cut by particle count gives one of two ranks)
+  if (name == "sedov3d" || name == "sedov3d_steps" || name == "sedov3d_offcentre_steps") {
     Box<3> b;
     b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
     auto ic = make_uniform_box<3>(b, 16, 1.0, 1e-5, Placement::Lattice, 0.0, 1, 1.2348);
+    const bool off = name == "sedov3d_offcentre_steps";
+    const double centre[3] = {0.5, 0.5, off ? 0.25 : 0.5};
+    auto hot = [&](std::size_t i) {
+      double r2 = 0;
+      for (int d = 0; d < 3; ++d) r2 += (ic.x[i][d] - centre[d]) * (ic.x[i][d] - centre[d]);
+      return r2 < 0.1 * 0.1;
+    };
     double mass_hot = 0.0;
-    for (std::size_t i = 0; i < ic.size(); ++i) {
-      double r2 = 0;
-      for (int d = 0; d < 3; ++d) r2 += (ic.x[i][d] - 0.5) * (ic.x[i][d] - 0.5);
-      if (r2 < 0.1 * 0.1) mass_hot += ic.m[i];
-    }
-    for (std::size_t i = 0; i < ic.size(); ++i) {
-      double r2 = 0;
-      for (int d = 0; d < 3; ++d) r2 += (ic.x[i][d] - 0.5) * (ic.x[i][d] - 0.5);
-      if (r2 < 0.1 * 0.1) ic.P[i] = (5.0 / 3.0 - 1.0) * 1.0 / mass_hot * ic.rho[i];
-    }
+    for (std::size_t i = 0; i < ic.size(); ++i)
+      if (hot(i)) mass_hot += ic.m[i];
+    for (std::size_t i = 0; i < ic.size(); ++i)
+      if (hot(i)) ic.P[i] = (5.0 / 3.0 - 1.0) * 1.0 / mass_hot * ic.rho[i];
     o.kernel = KernelType::Cubic;
     o.eta = 1.2348;
     o.conductivity_switch = ConductivitySwitch::Sphenix;
     // _steps: individual time steps with the limiter (the blast wakes the cold gas across ranks)
-    o.individual_steps = name == "sedov3d_steps";
-    return run<3, CubicSpline<3>>(ic, o, 30, out, false, 0.01);
+    o.individual_steps = name != "sedov3d";
+    return off ? run<3, CubicSpline<3>>(ic, o, 0, out, Cuts::Balanced, 0.02, 4)
+               : run<3, CubicSpline<3>>(ic, o, 30, out, Cuts::Any, 0.01);
   }
   if (name ==
       "flow1d") {  // periodic, the gas gathers at x = 0.25, inside one domain: the domains must be cut again
@@ -251,7 +339,7 @@ int run_case(const std::string& name, const std::string& out) {
     b.lo = {0.0}, b.extent = {1.0}, b.periodic = {true};
     auto ic = make_uniform_box<1>(b, 400, 1.0, 0.1, Placement::Lattice, 0.0, 1, 1.2);
     for (std::size_t i = 0; i < ic.size(); ++i) ic.v[i] = {-0.5 * std::sin(2 * M_PI * (ic.x[i][0] - 0.25))};
-    return run<1, CubicSpline<1>>(ic, o, 300, out, true);
+    return run<1, CubicSpline<1>>(ic, o, 300, out, Cuts::Recut);
   }
   if (name == "clump1d") {  // every particle in one domain cell: the other ranks hold none
     Box<1> b;

@@ -317,6 +317,15 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   std::optional<ParticleSet<Dim>> gathered;  // several ranks: every particle, on rank 0
   if (comm.distributed()) gathered = gather_on_root(comm, s.particles());
   s.gather_step_counts();
+  // several ranks: each rank's particles, step time outside the exchange, and exchange time
+  std::vector<double> per_rank;
+  if (comm.distributed()) {
+    const double exchange = s.times().seconds(Phase::Exchange);
+    const double mine[3] = {static_cast<double>(s.particles().size()),
+                            wall - exchange - s.times().seconds(Phase::Output), exchange};
+    std::vector<long> counts;
+    comm.gather(mine, 3, per_rank, counts);
+  }
   if (!root) return 0;
   const ParticleSet<Dim>& all = gathered ? *gathered : s.particles();
 
@@ -354,6 +363,18 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   cons.add("max_unconverged_h", max_unconverged);
   j.add_object("conservation", cons);
   j.add_object("errors", errors);
+  if (const auto* dist = s.distribution()) {  // how the ranks shared the run
+    JsonObject r;
+    std::vector<double> column[3];
+    for (std::size_t k = 0; k + 2 < per_rank.size(); k += 3)
+      for (int c = 0; c < 3; ++c) column[c].push_back(per_rank[k + c]);
+    r.add("particles", column[0]);
+    r.add("step_seconds_outside_exchange", column[1]);
+    r.add("exchange_seconds", column[2]);
+    r.add("work_imbalance", dist->imbalance());
+    r.add("recuts", dist->recuts());
+    j.add_object("per_rank", r);
+  }
   write_file_atomically((fs::path(out) / "summary.json").string(), j.str() + "\n", "summary");
   std::fprintf(stderr,
                "ksph: done: %ld steps in %.2f s (%.3g particle-steps/s); wrote %d snapshots, snapshots.xmf, "

@@ -39,6 +39,15 @@ class JsonObject {
     for (std::size_t k = 0; k < list.size(); ++k) s += (k ? ", " : "") + std::to_string(list[k]);
     items_.push_back(quote(key) + ": " + s + "]");
   }
+  void add(const std::string& key, const std::vector<double>& list) {
+    std::string s = "[";
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, std::isfinite(list[k]) ? "%.10g" : "null", list[k]);
+      s += (k ? ", " : "") + std::string(buf);
+    }
+    items_.push_back(quote(key) + ": " + s + "]");
+  }
   void add_object(const std::string& key, const JsonObject& o) {
     items_.push_back(quote(key) + ": " + o.str(2));
   }

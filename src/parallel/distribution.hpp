@@ -6,7 +6,7 @@
 //   keep_owned   from a full set that every rank holds (the start)
 //   migrate      after a drift: particles whose domain cell belongs to
 //                another rank move there with every attribute
-//   rebalance    a new cut when one rank holds too many particles
+//   rebalance    a new cut when one rank holds too much of the work
 //   add_ghosts   owned particles first, ghosts after (whole records)
 //   locate       after the cell list reordered the particles: where the
 //                owned particles, the sent ones and the ghosts now sit
@@ -40,10 +40,11 @@ std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, co
   auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c);
   return std::vector<int>(hc.data(), hc.data() + count);
 }
-// Particles per domain cell.
-inline std::vector<long> cell_counts(const std::vector<int>& cells, int domain_cells) {
-  std::vector<long> w(domain_cells, 0);
-  for (int c : cells) ++w[c];
+// Particles (weights empty) or their weights per domain cell.
+inline std::vector<double> cell_weights(const std::vector<int>& cells, const std::vector<double>& weights,
+                                        int domain_cells) {
+  std::vector<double> w(domain_cells, 0.0);
+  for (std::size_t i = 0; i < cells.size(); ++i) w[cells[i]] += weights.empty() ? 1.0 : weights[i];
   return w;
 }
 template <class Space>
@@ -119,7 +120,7 @@ class Distribution {
   void keep_owned(Particles& ps) {
     const int n = static_cast<int>(ps.size());
     const auto hc = cells_of(ps, n);
-    map_.cut(detail::cell_counts(hc, map_.cells()));
+    map_.cut(detail::cell_weights(hc, {}, map_.cells()));
     std::vector<int> keep;
     for (int i = 0; i < n; ++i)
       if (map_.owners()[hc[i]] == comm_.rank()) keep.push_back(i);
@@ -154,23 +155,34 @@ class Distribution {
   }
 
   // Cuts the curve again when the most loaded rank holds more than `threshold`
-  // times the mean particle count, and moves the particles to their new owners.
-  // Called where every particle sits in its owner's cells (after migrate or
-  // keep_owned), so a rank's load is its own count: two numbers per rank on the
-  // way, the per-cell histogram only for a re-cut.
+  // times the mean work (work(i): particle i's, parallel/work_model.hpp), and
+  // moves the particles to their new owners. Called where every particle sits
+  // in its owner's cells (after migrate or keep_owned), so a rank's load is the
+  // sum over its own particles: two numbers per rank on the way, the per-cell
+  // weights only for a re-cut.
   // (Ownership never changes the particles' values, so a re-cut changes no result.)
-  bool rebalance(Particles& ps, double threshold) {
-    const long mine = static_cast<long>(ps.size());
-    const long total = comm_.sum(mine);
-    const double most = comm_.max(static_cast<double>(mine));
-    if (total == 0 || most <= threshold * static_cast<double>(total) / comm_.size()) return false;
-    std::vector<long> weights = detail::cell_counts(cells_of(ps, static_cast<int>(mine)), map_.cells());
+  bool rebalance(Particles& ps, double threshold, const Kokkos::View<double*, Space>& work) {
+    const int n = static_cast<int>(ps.size());
+    double mine = 0.0;
+    Kokkos::parallel_reduce(
+        "ksph::dist::work", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(int i, double& s) { s += work(i); }, mine);
+    const double total = comm_.sum(mine), most = comm_.max(mine), mean = total / comm_.size();
+    imbalance_ = mean > 0.0 ? most / mean : 1.0;
+    if (total == 0.0 || most <= threshold * mean) return false;
+    auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), work);
+    std::vector<double> weights =
+        detail::cell_weights(cells_of(ps, n), std::vector<double>(hw.data(), hw.data() + n), map_.cells());
     comm_.sum(weights);
     map_.cut(weights);
+    const auto load = map_.loads(weights);
+    imbalance_ = *std::max_element(load.begin(), load.end()) / mean;
     migrate(ps);
     ++recuts_;
     return true;
   }
+  // The most loaded rank's work over the mean, at the last check (after its re-cut, if any).
+  double imbalance() const { return imbalance_; }
   long recuts() const { return recuts_; }
 
   // Ghosts: every owned particle whose domain cell lies within `width` (per
@@ -353,6 +365,7 @@ class Distribution {
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_;
   long migrated_ = 0, ghost_rows_ = 0, refreshed_values_ = 0, refreshes_ = 0, recuts_ = 0;
+  double imbalance_ = 1.0;
 };
 
 }  // namespace ksph

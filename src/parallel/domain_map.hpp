@@ -1,8 +1,8 @@
 #pragma once
 // Which rank owns which part of the box: a fixed grid of domain cells (2^b per
 // axis) ordered along a Morton curve and cut into contiguous pieces of equal
-// particle count, so each rank holds a compact region and a cut moves only a
-// few cells. Also, per domain cell, the other ranks whose cells lie within a
+// work (parallel/work_model.hpp), so each rank holds a compact region and a
+// cut moves only a few cells. Also, per domain cell, the other ranks whose cells lie within a
 // halo width W of it (per axis, minimum image on periodic axes): a particle
 // in the cell is sent to each of them as a ghost.
 #include <algorithm>
@@ -63,16 +63,16 @@ class DomainMap {
   IndexView<Space> owner_view() const { return owner_; }
 
   // Cuts the Morton order into `ranks` pieces of about equal weight
-  // (weights[c]: the particles, or the cost, of domain cell c, summed over ranks).
-  void cut(const std::vector<long>& weights) {
-    long total = 0;
-    for (long w : weights) total += w;
-    long before = 0;
+  // (weights[c]: the particles, or the work, of domain cell c, summed over ranks).
+  void cut(const std::vector<double>& weights) {
+    double total = 0.0;
+    for (double w : weights) total += w;
+    double before = 0.0;
     for (int k = 0; k < cells_; ++k) {
       const int c = morton_[k];
       // a cell goes to the rank whose share holds its middle
-      const double mid = static_cast<double>(before) + 0.5 * static_cast<double>(weights[c]);
-      int r = total > 0 ? static_cast<int>(mid * ranks_ / static_cast<double>(total))
+      const double mid = before + 0.5 * weights[c];
+      int r = total > 0 ? static_cast<int>(mid * ranks_ / total)
                         : static_cast<int>(static_cast<long>(k) * ranks_ / cells_);
       owner_host_[c] = std::min(ranks_ - 1, std::max(0, r));
       before += weights[c];
@@ -81,6 +81,12 @@ class DomainMap {
     for (int c = 0; c < cells_; ++c) h(c) = owner_host_[c];
     Kokkos::deep_copy(owner_, h);
     halo_width_ = -1.0;
+  }
+  // The weight each rank holds under the current cut.
+  std::vector<double> loads(const std::vector<double>& weights) const {
+    std::vector<double> load(ranks_, 0.0);
+    for (int c = 0; c < cells_; ++c) load[owner_host_[c]] += weights[c];
+    return load;
   }
 
   // For each domain cell, the ranks other than its owner with a cell within

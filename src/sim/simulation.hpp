@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "parallel/ghost_sync.hpp"
+#include "parallel/work_model.hpp"
 #include "sim/block_timeline.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/force_recipe.hpp"
@@ -46,7 +47,7 @@ void log_sum_and_max(const View& h, int n, double& sum_log, double& hmax) {
 }  // namespace detail
 
 // Several ranks: the domains are cut again when one rank holds more than this
-// times the mean particle count.
+// times the mean work (parallel/work_model.hpp).
 inline constexpr double kRecutImbalance = 1.1;
 
 // Shapes: the loop shape of each pass (neighbors/neighbor_loop.hpp).
@@ -141,7 +142,7 @@ class Simulation {
       if (individual_steps()) {
         if (dist_) {  // between blocks: a re-cut moves no particle mid-block
           auto scope = times_.time(Phase::Exchange);
-          dist_->rebalance(ps_, kRecutImbalance);
+          rebalance();
         }
         {
           auto scope = times_.time(Phase::Integrate);
@@ -178,7 +179,7 @@ class Simulation {
     if (dist_) {
       auto scope = times_.time(Phase::Exchange);
       dist_->migrate(ps_);
-      dist_->rebalance(ps_, kRecutImbalance);
+      rebalance();
     }
     compute_forces(dt);
     {
@@ -399,6 +400,11 @@ class Simulation {
       ++halo_retries_;
     }
   }
+  // A new cut when one rank holds too much of the work (every particle in its owner's cells).
+  void rebalance() {
+    particle_work(ps_, individual_steps(), dist_->comm(), work_);
+    dist_->rebalance(ps_, kRecutImbalance, work_);
+  }
   void compute_forces_distributed(double since) {
     evaluate_distributed([&](bool) { return dist_->owned(); }, [&] { return SameStep{since}; });
   }
@@ -422,6 +428,7 @@ class Simulation {
   StepCounts global_counts_;
   ScalarView<Space> h_before_;
   long halo_retries_ = 0;
+  Kokkos::View<double*, Space> work_;  // each particle's work, for the domain cuts
   BlockTimeline<Dim, Space> timeline_;
   double t_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;
