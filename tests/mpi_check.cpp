@@ -200,7 +200,7 @@ int pair_census(const std::string& out) {
   const Comm& comm = Comm::world();
   auto wrap = [](double d) { return d - std::floor(d + 0.5); };
   auto count = [&](const std::vector<std::vector<double>>& x, const std::vector<double>& h, std::size_t own,
-                   long (&c)[3]) {
+                   long(&c)[3]) {
     const std::size_t n = h.size();
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) {
@@ -240,14 +240,15 @@ int pair_census(const std::string& out) {
               mine[1], mine[2]);
   if (!comm.root()) return 0;
   const long swept = oo + og + gg, reverse = oo + og / 2;
-  std::printf("ranks=%d particles=%zu halo width %.4f: %ld ghosts (%.2f per particle); pairs in the box %ld; "
-              "swept over all ranks %ld (%.2fx), with a reverse halo %ld (%.2fx)\n",
-              comm.size(), ic.size(), width, ghosts, static_cast<double>(ghosts) / ic.size(), all[0], swept,
-              static_cast<double>(swept) / all[0], reverse, static_cast<double>(reverse) / all[0]);
+  std::printf(
+      "ranks=%d particles=%zu halo width %.4f: %ld ghosts (%.2f per particle); pairs in the box %ld; "
+      "swept over all ranks %ld (%.2fx), with a reverse halo %ld (%.2fx)\n",
+      comm.size(), ic.size(), width, ghosts, static_cast<double>(ghosts) / ic.size(), all[0], swept,
+      static_cast<double>(swept) / all[0], reverse, static_cast<double>(reverse) / all[0]);
   std::ofstream(out) << swept << " " << reverse << "\n";
   if (og % 2 != 0 || reverse != all[0]) {
-    std::fprintf(stderr, "mpi_check: %ld owned-owned + %ld / 2 owned-ghost pairs, but the box has %ld\n", oo, og,
-                 all[0]);
+    std::fprintf(stderr, "mpi_check: %ld owned-owned + %ld / 2 owned-ghost pairs, but the box has %ld\n", oo,
+                 og, all[0]);
     return 1;
   }
   return 0;
