@@ -141,6 +141,11 @@ def test_individual_steps_restart_on_other_rank_counts(tmp):
     expect(len(per_rank.get("particles", [])) == 2 and sum(per_rank["particles"]) == full["particles"] and
            len(per_rank.get("step_seconds_outside_exchange", [])) == 2 and
            per_rank.get("work_imbalance", 9) <= 1.1, f"summary.json: how the 2 ranks shared the run: {per_rank}")
+    # what one rank sends the other receives, byte for byte; both send, and both hold ghosts
+    sent, got = per_rank.get("bytes_sent", []), per_rank.get("bytes_received", [])
+    expect(len(sent) == 2 and len(got) == 2 and sent[0] == got[1] and sent[1] == got[0] and min(sent) > 0 and
+           min(per_rank.get("messages_sent", [0])) > 0 and min(per_rank.get("ghosts_per_owned", [0])) > 0,
+           f"summary.json: the ranks' communication volume: {per_rank}")
     mid = restart_from_copy(runs[2], 2, 3, tmp, "restart_2_to_3")
     if mid:
         expect_same_particles(final1, os.path.join(mid, "snapshot_0004.h5"), "individual steps: 2 ranks, then 3")

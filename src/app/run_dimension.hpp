@@ -317,14 +317,24 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   std::optional<ParticleSet<Dim>> gathered;  // several ranks: every particle, on rank 0
   if (comm.distributed()) gathered = gather_on_root(comm, s.particles());
   s.gather_step_counts();
-  // several ranks: each rank's particles, step time outside the exchange, and exchange time
+  // several ranks: each rank's particles, step time outside the exchange, exchange time,
+  // bytes sent and received, messages sent, and ghosts per owned particle (mean over the gatherings)
+  constexpr int kPerRank = 7;
   std::vector<double> per_rank;
-  if (comm.distributed()) {
+  if (const auto* dist = s.distribution()) {
     const double exchange = s.times().seconds(Phase::Exchange);
-    const double mine[3] = {static_cast<double>(s.particles().size()),
-                            wall - exchange - s.times().seconds(Phase::Output), exchange};
+    const double owned = static_cast<double>(s.particles().size());
+    const double ghosts =
+        dist->ghost_sets() ? static_cast<double>(dist->ghost_rows()) / dist->ghost_sets() : 0.0;
+    const double mine[kPerRank] = {owned,
+                                   wall - exchange - s.times().seconds(Phase::Output),
+                                   exchange,
+                                   static_cast<double>(dist->bytes_sent()),
+                                   static_cast<double>(dist->bytes_received()),
+                                   static_cast<double>(dist->messages_sent()),
+                                   owned > 0 ? ghosts / owned : 0.0};
     std::vector<long> counts;
-    comm.gather(mine, 3, per_rank, counts);
+    comm.gather(mine, kPerRank, per_rank, counts);
   }
   if (!root) return 0;
   const ParticleSet<Dim>& all = gathered ? *gathered : s.particles();
@@ -365,12 +375,16 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   j.add_object("errors", errors);
   if (const auto* dist = s.distribution()) {  // how the ranks shared the run
     JsonObject r;
-    std::vector<double> column[3];
-    for (std::size_t k = 0; k + 2 < per_rank.size(); k += 3)
-      for (int c = 0; c < 3; ++c) column[c].push_back(per_rank[k + c]);
+    std::vector<double> column[kPerRank];
+    for (std::size_t k = 0; k + kPerRank <= per_rank.size(); k += kPerRank)
+      for (int c = 0; c < kPerRank; ++c) column[c].push_back(per_rank[k + c]);
     r.add("particles", column[0]);
     r.add("step_seconds_outside_exchange", column[1]);
     r.add("exchange_seconds", column[2]);
+    r.add("bytes_sent", column[3]);
+    r.add("bytes_received", column[4]);
+    r.add("messages_sent", column[5]);
+    r.add("ghosts_per_owned", column[6]);
     r.add("work_imbalance", dist->imbalance());
     r.add("recuts", dist->recuts());
     j.add_object("per_rank", r);

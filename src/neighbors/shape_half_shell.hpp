@@ -15,6 +15,7 @@
 // each slab's particles in slot order: no two threads write one particle, and
 // every particle receives its sums in the same order for any thread count.
 // With fewer than kMinSlabs slabs the pass runs gather-style (Windows).
+// On several ranks a ghost sweeps only the windows that hold an owned particle.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -32,6 +33,10 @@ struct PairScratch {
   // The largest radius over every rank (several MPI ranks): the slabs, and so
   // each particle's order of sums, must not depend on which particles a rank holds.
   double (*global_max)(double) = nullptr;
+  // Several ranks: owned_before(s), the owned particles in slots 0..s-1 (n + 1
+  // entries). A ghost's windows holding no owned particle are skipped: the
+  // pairs of two ghosts change no owned particle's sums (empty: all owned).
+  IndexView<Space> owned_before;
   void reserve(std::size_t n, int columns) {
     if (sums.extent(0) < padded(n) || static_cast<int>(sums.extent(1)) < columns)
       sums = decltype(sums)(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::pair_scratch"), padded(n),
@@ -143,6 +148,8 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
   int stride = 1;  // cells per step along the slab axis
   for (int d = 0; d < a; ++d) stride *= g.n[d];
   const auto offsets = L.offsets;
+  const auto ob = scratch.owned_before;
+  const bool skip_ghosts = ob.extent(0) > 0;
   for (int colour = 0; colour < 2; ++colour) {
     using Policy = Kokkos::RangePolicy<Space, Kokkos::Schedule<Kokkos::Dynamic>>;
     Kokkos::parallel_for(name, Policy(0, (K - colour + 1) / 2, Kokkos::ChunkSize(1)), [=](int t) {
@@ -169,9 +176,10 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
         const Real R2 = static_cast<Real>(R * R);
         SumsOf<Eval> acc;
         acc.init();
+        const bool ghost_i = skip_ghosts && ob(i + 1) == ob(i);
         for_each_window(g, offsets, xi, R, [&](const Window<Dim>& w) {
           if (w.mirror) {
-            window_sums<Dim>(ev, iv, L.jp, L.xp, w, R2, acc);
+            if (!ghost_i) window_sums<Dim>(ev, iv, L.jp, L.xp, w, R2, acc);
             return;
           }
           int order = 0;  // +1: the window's images lie ahead of i, -1: behind, 0: i's own row
@@ -182,7 +190,7 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
           if (order == 0) order = w.wrap[0] > 0 ? 1 : (w.wrap[0] < 0 ? -1 : 0);
           if (order < 0) return;
           const int begin = order > 0 ? w.begin : std::max(w.begin, i + 1);
-          if (begin >= w.end) return;
+          if (begin >= w.end || (ghost_i && ob(w.end) == ob(begin))) return;
           if (safe(begin, w.end))
             window_sums_sym<false, Dim>(ev, iv, L.jp, L.xp, w, begin, R2, acc, out);
           else

@@ -77,6 +77,15 @@ void flag_owned(const IndexView<Space>& perm, int n, int n_own, const IndexView<
       KOKKOS_LAMBDA(int s) { flag(s) = perm(s) < n_own ? 1 : 0; });
 }
 template <class Space>
+void count_before(const IndexView<Space>& flag, int n, const IndexView<Space>& before) {
+  Kokkos::parallel_scan(
+      "ksph::dist::count_before", Kokkos::RangePolicy<Space>(0, n + 1),
+      KOKKOS_LAMBDA(int s, int& sum, bool final) {
+        if (final) before(s) = sum;
+        if (s < n) sum += flag(s);
+      });
+}
+template <class Space>
 int split_owned(const IndexView<Space>& perm, int n, int n_own, const IndexView<Space>& order) {
   int owned = 0;
   Kokkos::parallel_reduce(
@@ -215,6 +224,7 @@ class Distribution {
     has_ghosts_ = true;
     located_ = false;
     ghost_rows_ += n_ghost_;
+    ++ghost_sets_;
   }
 
   // After ParticleSet::reorder(perm) (perm(s): the index slot s held before).
@@ -230,10 +240,14 @@ class Distribution {
     detail::split_owned<Space>(perm, n, n_own_, owned_slots_);
     grow(owned_flag_, n, "ksph::dist::owned_flag");
     detail::flag_owned<Space>(perm, n, n_own_, owned_flag_);
+    grow(owned_before_, n + 1, "ksph::dist::owned_before");
+    detail::count_before<Space>(owned_flag_, n, owned_before_);
     located_ = true;
   }
   // slot -> 1 where this rank owns the particle, 0 for a ghost (after locate()).
   const IndexView<Space>& owned_flags() const { return owned_flag_; }
+  // slot s -> the owned particles in slots 0..s-1 (n + 1 entries, after locate()).
+  const IndexView<Space>& owned_before() const { return owned_before_; }
 
   // The ghosts take their owners' values of these per-particle Views (1D,
   // after locate()), all in one message.
@@ -275,9 +289,15 @@ class Distribution {
     has_ghosts_ = located_ = false;
   }
 
-  // Totals over the run on this rank: particles sent away, ghost rows received.
+  // Totals over the run on this rank: particles sent away, ghost rows received
+  // (over ghost_sets() gatherings), and the payload of every exchange: bytes
+  // sent and received, messages sent (one per other rank with rows for it).
   long migrated() const { return migrated_; }
   long ghost_rows() const { return ghost_rows_; }
+  long ghost_sets() const { return ghost_sets_; }
+  long bytes_sent() const { return bytes_sent_; }
+  long bytes_received() const { return bytes_received_; }
+  long messages_sent() const { return messages_sent_; }
 
  private:
   std::vector<int> cells_of(const Particles& ps, int count) const {
@@ -327,6 +347,12 @@ class Distribution {
     std::vector<long> to(rows_to), from(rows_from);
     for (auto& c : to) c *= cols;
     for (auto& c : from) c *= cols;
+    for (int r = 0; r < comm_.size(); ++r) {
+      if (r == comm_.rank()) continue;
+      bytes_sent_ += to[r] * static_cast<long>(sizeof(double));
+      bytes_received_ += from[r] * static_cast<long>(sizeof(double));
+      messages_sent_ += to[r] > 0;
+    }
 #ifdef KSPH_MPI_DEVICE_BUFFERS
     constexpr bool direct = true;
 #else
@@ -363,8 +389,9 @@ class Distribution {
   bool has_ghosts_ = false, located_ = false;
   std::vector<int> send_;
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
-  IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_;
-  long migrated_ = 0, ghost_rows_ = 0, recuts_ = 0;
+  IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_, owned_before_;
+  long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, recuts_ = 0;
+  mutable long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;
 };
 

@@ -8,13 +8,14 @@
 //   IAD           C and its validity weight (2D/3D IAD runs)
 //   switch        alpha and d alpha / dt (time-dependent viscosity switches)
 //   conductivity  alpha_D (the SPHENIX conductivity switch)
-// After the density pass it also checks that no owned particle's support
-// outgrew the halo (then the caller widens it and evaluates again).
+// After the density pass it also checks that no owned particle's support, at
+// any iterate of h, outgrew the halo (then the caller widens it and evaluates again).
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "parallel/distribution.hpp"
+#include "physics/density.hpp"
 #include "physics/iad.hpp"
 
 namespace ksph {
@@ -28,7 +29,8 @@ struct GhostSync {
   double* needed;     // out: the width the density pass's h needs
   bool over_all;      // the half shell over every particle: decided from every rank's counts
 
-  bool density_done(const ParticleSet<Dim, Space>& ps) const {
+  static constexpr bool distributed = true;
+  bool density_done(const ParticleSet<Dim, Space>& ps, const DensityReport& report) const {
     const auto h = ps.scalar(Scalar::SmoothingLength);
     const auto own = dist->owned();
     double hmax = 0.0;
@@ -36,7 +38,8 @@ struct GhostSync {
         "ksph::ghosts::hmax", Kokkos::RangePolicy<Space>(0, own.count),
         KOKKOS_LAMBDA(int k, double& m) { m = math::max(m, static_cast<double>(h(own(k)))); },
         Kokkos::Max<double>(hmax));
-    *needed = support * dist->comm().max(hmax) + cell_width;
+    // every iterate's search, not only the final h's (the ghosts of a window must be whole)
+    *needed = support * dist->comm().max(std::max(hmax, report.h_swept)) + cell_width;
     if (*needed > halo_width) return false;
     refresh_if(ps, {Scalar::Density, Scalar::SmoothingLength, Scalar::Omega, Scalar::DivV, Scalar::CurlV,
                     Scalar::NeighborCount});
@@ -52,6 +55,7 @@ struct GhostSync {
     refresh_if(ps, {Scalar::DiffusionAlpha});
   }
   bool half_shell_over_all(int, int) const { return over_all; }
+  const IndexView<Space>& owned_before() const { return dist->owned_before(); }
   static double global_max(double v) { return Comm::world().max(v); }
 
  private:

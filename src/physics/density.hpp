@@ -7,6 +7,8 @@
 // |curl v| when a viscosity switch needs them (compile-time: a run without a
 // switch never computes them). Each iteration visits only the particles whose
 // h has not converged yet, each with its own search radius.
+#include <algorithm>
+
 #include "neighbors/neighbor_loop.hpp"
 #include "physics/fluid_views.hpp"
 
@@ -139,6 +141,7 @@ struct DensityReport {
   int unconverged = 0;       // still iterating after the iteration limit
   int pinned = 0;            // stopped at the largest h the box allows
   long particle_visits = 0;  // sum over iterations of the particles visited
+  double h_swept = 0.0;      // the largest h a sweep searched with (when tracked)
 };
 
 // Solves for density and h on a binned, reordered particle set.
@@ -186,6 +189,7 @@ class DensitySolver {
                                                    adaptive};
     DensityReport rep;
     for (int it = 0; it < (adaptive ? max_iter : 1); ++it) {
+      if (track_swept_h_) rep.h_swept = std::max(rep.h_swept, largest_h(ps, active));
       for_each_neighbor<Shape>("ksph::density", cells, ps.position(), ev, active);
       ++rep.iterations;
       rep.particle_visits += active.count;
@@ -200,6 +204,21 @@ class DensitySolver {
         },
         rep.unconverged, rep.pinned);
     return rep;
+  }
+
+  // Report the largest h of every sweep, not only the converged one (several
+  // ranks: an iterate may search wider than the final h, and the halo must hold it).
+  void track_swept_h(bool on) { track_swept_h_ = on; }
+
+  // The largest h among the active particles (public for nvcc).
+  static double largest_h(const ParticleSet<Dim, Space>& ps, const ActiveSet<Space>& active) {
+    const auto h = ps.scalar(Scalar::SmoothingLength);
+    double m = 0.0;
+    Kokkos::parallel_reduce(
+        "ksph::density::largest_h", Kokkos::RangePolicy<Space>(0, active.count),
+        KOKKOS_LAMBDA(int k, double& v) { v = math::max(v, static_cast<double>(h(active(k)))); },
+        Kokkos::Max<double>(m));
+    return m;
   }
 
   // The particles still iterating, in slot order (public for nvcc).
@@ -224,6 +243,7 @@ class DensitySolver {
  private:
   IndexView<Space> state_, list_;
   ScalarView<Space> hlo_, hhi_;
+  bool track_swept_h_ = false;
 };
 
 }  // namespace ksph

@@ -21,8 +21,11 @@ namespace ksph {
 // What a force evaluation tells other ranks' ghosts between its phases
 // (parallel/ghost_sync.hpp); on one rank, nothing.
 struct NoGhosts {
-  template <class P>
-  bool density_done(const P&) const {
+  // Several ranks: the density pass reports the largest h it searched with,
+  // and the half shell skips the pairs of two ghosts.
+  static constexpr bool distributed = false;
+  template <class P, class R>
+  bool density_done(const P&, const R&) const {
     return true;  // false: h outgrew the halo, the evaluation stops there
   }
   template <class P, class M>
@@ -76,6 +79,7 @@ class ForceRecipe {
     if (switch_needs_history(opt)) keep_divv_history(ps, active, divv_before_);
     {
       auto scope = times.time(Phase::Density);
+      density_.track_swept_h(Ghosts::distributed);
       with_density_scheme(opt, [&](auto d) {
         using D = decltype(d);
         density_report_ = density_.template solve<K, D::div, D::curl, Shapes::density>(
@@ -85,7 +89,7 @@ class ForceRecipe {
       density_iterations_ += density_report_.iterations;
       density_visits_ += density_report_.particle_visits;
       ++evaluations_;
-      if (!ghosts.density_done(ps)) return false;
+      if (!ghosts.density_done(ps, density_report_)) return false;
     }
     if (opt.gradient == Gradient::IAD) {
       // every particle: C_j of an inactive neighbour moves with its neighbours
@@ -111,6 +115,10 @@ class ForceRecipe {
     // force pairs count within either support: each particle's search radius
     force_reach(ps, pass);
     pair_scratch_.global_max = Ghosts::global_max;
+    if constexpr (Ghosts::distributed)
+      pair_scratch_.owned_before = ghosts.owned_before();
+    else
+      pair_scratch_.owned_before = IndexView<Space>();
     with_force_scheme(opt, [&](auto scheme) { force_pass<decltype(scheme)>(ps, opt, pass, half_shell); });
     return true;
   }
