@@ -343,7 +343,7 @@ class Distribution {
   // Host memory goes to MPI as it is; device memory through host copies, or
   // directly where the MPI reads device memory (KSPH_MPI_DEVICE_BUFFERS).
   void transfer(const RecordBuffer<Space>& out, const std::vector<long>& rows_to,
-                const RecordBuffer<Space>& in, const std::vector<long>& rows_from, int cols) const {
+                const RecordBuffer<Space>& in, const std::vector<long>& rows_from, int cols) {
     std::vector<long> to(rows_to), from(rows_from);
     for (auto& c : to) c *= cols;
     for (auto& c : from) c *= cols;
@@ -391,7 +391,7 @@ class Distribution {
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_, owned_before_;
   long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, recuts_ = 0;
-  mutable long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
+  long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;
 };
 

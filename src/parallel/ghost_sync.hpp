@@ -31,13 +31,7 @@ struct GhostSync {
 
   static constexpr bool distributed = true;
   bool density_done(const ParticleSet<Dim, Space>& ps, const DensityReport& report) const {
-    const auto h = ps.scalar(Scalar::SmoothingLength);
-    const auto own = dist->owned();
-    double hmax = 0.0;
-    Kokkos::parallel_reduce(
-        "ksph::ghosts::hmax", Kokkos::RangePolicy<Space>(0, own.count),
-        KOKKOS_LAMBDA(int k, double& m) { m = math::max(m, static_cast<double>(h(own(k)))); },
-        Kokkos::Max<double>(hmax));
+    const double hmax = DensitySolver<Dim, Space>::largest_h(ps, dist->owned());
     // every iterate's search, not only the final h's (the ghosts of a window must be whole)
     *needed = support * dist->comm().max(std::max(hmax, report.h_swept)) + cell_width;
     if (*needed > halo_width) return false;

@@ -59,4 +59,16 @@ void keep_divv_history(const ParticleSet<Dim, Space>& ps, const ActiveSet<Space>
       });
 }
 
+// Puts the kept div v back (an evaluation stopped after its density pass).
+template <int Dim, class Space>
+void restore_divv_history(const ParticleSet<Dim, Space>& ps, const ActiveSet<Space>& active,
+                          const ScalarView<Space>& divv_before) {
+  const auto divv = ps.scalar(Scalar::DivV);
+  Kokkos::parallel_for(
+      "ksph::switch::restore_history", Kokkos::RangePolicy<Space>(0, active.count), KOKKOS_LAMBDA(int k) {
+        const int i = active(k);
+        divv(i) = divv_before(i);
+      });
+}
+
 }  // namespace ksph

@@ -89,7 +89,11 @@ class ForceRecipe {
       density_iterations_ += density_report_.iterations;
       density_visits_ += density_report_.particle_visits;
       ++evaluations_;
-      if (!ghosts.density_done(ps, density_report_)) return false;
+      if (!ghosts.density_done(ps, density_report_)) {
+        // evaluated again from the same state: a switch's history is the div v this pass overwrote
+        if (switch_needs_history(opt)) restore_divv_history(ps, active, divv_before_);
+        return false;
+      }
     }
     if (opt.gradient == Gradient::IAD) {
       // every particle: C_j of an inactive neighbour moves with its neighbours

@@ -391,19 +391,10 @@ class Simulation {
       const std::pair<std::size_t, std::size_t> all(0, ps_.size());
       const auto hs = ps_.scalar(Scalar::SmoothingLength);
       Kokkos::deep_copy(Kokkos::subview(h_before_, all), Kokkos::subview(hs, all));
-      // a switch with a history reads the div v of the last evaluation, which a stopped pass overwrote
-      const bool history = switch_needs_history(opt_);
-      if (history) {
-        if (divv_before_.extent(0) < ps_.size())
-          divv_before_ = ScalarView<Space>("ksph::dist::divv_before", ps_.capacity());
-        Kokkos::deep_copy(Kokkos::subview(divv_before_, all), Kokkos::subview(ps_.scalar(Scalar::DivV), all));
-      }
       double needed = 0.0;
       const GhostSync<Dim, Space> sync{dist_.get(), K::radius, width, grid.width, &needed, over_all};
       if (forces_.evaluate(ps_, box_, opt_, times_, active, elapsed(), sync)) return active;
       Kokkos::deep_copy(Kokkos::subview(hs, all), Kokkos::subview(h_before_, all));
-      if (history)
-        Kokkos::deep_copy(Kokkos::subview(ps_.scalar(Scalar::DivV), all), Kokkos::subview(divv_before_, all));
       release_ghosts();
       width = 1.1 * needed;
       ++halo_retries_;
@@ -435,7 +426,7 @@ class Simulation {
   ForceRecipe<Dim, K, Space, Shapes> forces_;
   std::unique_ptr<Distribution<Dim, Space>> dist_;
   StepCounts global_counts_;
-  ScalarView<Space> h_before_, divv_before_;  // restored when h outgrew the halo
+  ScalarView<Space> h_before_;
   long halo_retries_ = 0;
   Kokkos::View<double*, Space> work_;  // each particle's work, for the domain cuts
   BlockTimeline<Dim, Space> timeline_;
