@@ -32,7 +32,7 @@ import sys
 import numpy as np
 
 # measured on this machine (2026-12-16): see perf/README.md
-CENSUS = {(16, 2): 4096, (16, 3): 8192, (24, 2): 13824, (24, 3): 27648, (32, 2): 32768, (32, 3): 65536}
+CENSUS = {(16, 2): 4096, (16, 3): 8192, (24, 2): 11520, (24, 3): 24856, (32, 2): 20480, (32, 3): 47920}
 BOX32 = dict(n=32, evaluations=9, one_rank_compute=1.21, two_rank_compute=(1.050, 1.047),
              two_rank_exchange=(0.280, 0.279))
 
@@ -59,50 +59,65 @@ def morton_owners(bits, ranks):
     return ((2 * k + 1) * ranks // (2 * len(order))).astype(np.int64).reshape(n, n, n)  # [z, y, x]
 
 
-def halo(N, ranks, w):
-    """Per rank: owned particles, ghosts received, ranks it exchanges with (ksph's per-cell rule)."""
+def axis_parts(wc):
+    """The parts of a domain cell along one axis, for a halo wc cells wide:
+    (length, lowest offset, highest offset) of the cells within wc of its points."""
+    k = int(math.floor(wc))
+    f = wc - k
+    if f == 0.0:
+        return [(1.0, -k, k)]
+    if f <= 0.5:
+        return [(f, -k - 1, k), (1.0 - 2.0 * f, -k, k), (f, -k, k + 1)]
+    return [(1.0 - f, -k - 1, k), (2.0 * f - 1.0, -k - 1, k + 1), (1.0 - f, -k, k + 1)]
+
+
+def dilate(a, axis, lo, hi):
+    """b[c] = any a[c + o] for o in lo..hi (periodic)."""
+    out = np.zeros_like(a)
+    for o in range(lo, hi + 1):
+        out |= np.roll(a, -o, axis=axis)
+    return out
+
+
+def halo(N, ranks, w, sample=8):
+    """Per rank (an even sample of `sample` ranks beyond that many): owned particles,
+    ghosts received and the ranks they come from, for a uniform density under
+    ksph's rule (a particle goes to each rank with a domain cell within W of it
+    along every axis)."""
     owned = np.full(ranks, N / ranks)
     if ranks == 1:
         return owned, np.zeros(1), np.zeros(1)
     bits = domain_bits(ranks)
     n = 1 << bits
     own = morton_owners(bits, ranks)
-    W = w / N ** (1.0 / 3.0)
-    reach = min(n, int(math.floor(W * n)) + 1)
-    offs = range(-reach, reach + 1)
+    parts = axis_parts(w / N ** (1.0 / 3.0) * n)
     per_cell = N / n ** 3
-    owners = own.ravel()
-    pairs = []
-    for oz in offs:  # one z offset at a time keeps the memory to (2 reach + 1)^2 cells' copies
-        layer = np.roll(own, -oz, axis=0)
-        stack = np.stack([np.roll(np.roll(layer, -oy, axis=1), -ox, axis=2).ravel()
-                          for oy in offs for ox in offs], axis=1)
-        for q in np.unique(stack):
-            near = np.any(stack == q, axis=1) & (owners != q)
-            pairs.append(np.nonzero(near)[0] * ranks + q)
-    cq = np.unique(np.concatenate(pairs))
-    ghosts = np.bincount(cq % ranks, minlength=ranks) * per_cell
-    links = np.unique(owners[cq // ranks] * ranks + cq % ranks)
-    neighbours = np.bincount(links // ranks, minlength=ranks)
-    return owned, ghosts, neighbours
+    qs = range(ranks) if ranks <= sample else np.unique(np.linspace(0, ranks - 1, sample).astype(int))
+    ghosts, neighbours = [], []
+    for q in qs:
+        mine = own == q
+        covered = np.zeros(own.shape)  # the fraction of each cell within W of rank q's cells
+        for lx, x0, x1 in parts:  # own is [z, y, x]
+            ax = dilate(mine, 2, x0, x1)
+            for ly, y0, y1 in parts:
+                ay = dilate(ax, 1, y0, y1)
+                for lz, z0, z1 in parts:
+                    covered += lx * ly * lz * dilate(ay, 0, z0, z1)
+        covered[mine] = 0.0
+        ghosts.append(covered.sum() * per_cell)
+        neighbours.append(len(np.unique(own[covered > 0])))
+    return owned[:len(ghosts)], np.array(ghosts), np.array(neighbours)
 
 
-def tight(N, ranks, w):
-    if ranks == 1:
-        return 0.0
-    L = (N / ranks) ** (1.0 / 3.0)
-    return min((L + 2 * w) ** 3 - L ** 3, N - N / ranks)
-
-
-def step_time(N, ranks, a, tight_halo=False):
-    owned, ghosts, neighbours = halo(N, ranks, a.spacings) if not tight_halo else (
-        np.array([N / ranks]), np.array([tight(N, ranks, a.spacings)]), np.array([min(26, ranks - 1)]))
+def step_time(N, ranks, a):
+    """The slowest rank's compute and exchange seconds per evaluation, its ghosts per owned, its neighbours."""
+    owned, ghosts, neighbours = halo(N, ranks, a.spacings)
     k = int(np.argmax(owned + ghosts))
     g = ghosts[k]
     compute = a.t_particle * (owned[k] + g)
     exchange = a.messages * neighbours[k] * a.latency + a.bytes_per_ghost * g * (
         a.message_bytes / a.bandwidth + a.pack)
-    return compute + exchange, g / owned[k], int(neighbours[k])
+    return compute, exchange, g / owned[k], int(neighbours[k])
 
 
 def main():
@@ -122,18 +137,18 @@ def main():
     p.add_argument("--bandwidth", type=float, default=10e9, help="bytes per second per rank")
     p.add_argument("--png", help="write the efficiency curves here")
     a = p.parse_args()
+    owned, g, _ = halo(n32, 2, a.spacings)
     if a.pack is None:  # this machine: the exchange of the 2-rank box, shared memory, nearly all pack/unpack
-        a.pack = np.mean(BOX32["two_rank_exchange"]) / (e * n32 / 2 * a.bytes_per_ghost)
+        a.pack = np.mean(BOX32["two_rank_exchange"]) / (e * g[0] * a.bytes_per_ghost)
 
     print("## Check against this machine\n")
     print("| case | ghosts measured | ghosts modelled | ratio |\n|---|---|---|---|")
     worst = 0.0
     for (side, ranks), measured in sorted(CENSUS.items()):
-        _, g, _ = halo(side ** 3, ranks, a.spacings)
-        worst = max(worst, abs(g.sum() / measured - 1))
-        print(f"| {side}^3 on {ranks} ranks | {measured} | {g.sum():.0f} | {g.sum() / measured:.3f} |")
+        modelled = halo(side ** 3, ranks, a.spacings)[1].sum()
+        worst = max(worst, abs(modelled / measured - 1))
+        print(f"| {side}^3 on {ranks} ranks | {measured} | {modelled:.0f} | {modelled / measured:.3f} |")
     t1 = a.t_particle * e * n32
-    owned, g, _ = halo(n32, 2, a.spacings)
     model_compute = a.t_particle * e * (owned[0] + g[0])
     model_exchange = e * a.bytes_per_ghost * g[0] * a.pack  # pack is fitted to this run: equal by construction
     mc, mx = np.mean(BOX32["two_rank_compute"]), np.mean(BOX32["two_rank_exchange"])
@@ -148,21 +163,20 @@ def main():
           f"t_p {a.t_particle:.2e} s, {a.bytes_per_ghost:.0f} B per ghost)\n")
     ranks_list = [1, 2, 8, 64, 512, 4096]
     curves = {}
-    print("| run | ranks | particles per rank | ghosts per owned (ksph) | efficiency (ksph) | "
-          "ghosts per owned (tight) | efficiency (tight) |\n|---|---|---|---|---|---|---|")
+    print("| run | ranks | particles per rank | ghosts per owned | neighbour ranks | efficiency | "
+          "efficiency, exchange hidden |\n|---|---|---|---|---|---|---|")
     for label, kind, size in (("strong 256^3", "strong", 256 ** 3), ("strong 1024^3", "strong", 1024 ** 3),
                               ("weak 1e6 per rank", "weak", 1e6)):
-        base = step_time(size, 1, a)[0]
+        base = sum(step_time(size, 1, a)[:2])
         for R in ranks_list:
             N = size if kind == "strong" else size * R
             if N / R < 2000:
                 continue
-            t, gpo, _ = step_time(N, R, a)
-            tt, tgpo, _ = step_time(N, R, a, tight_halo=True)
-            eff = base / (R * t) if kind == "strong" else base / t
-            teff = base / (R * tt) if kind == "strong" else base / tt
-            curves.setdefault(label, []).append((R, eff, teff))
-            print(f"| {label} | {R} | {N / R:.3g} | {gpo:.2f} | {eff:.2f} | {tgpo:.2f} | {teff:.2f} |")
+            compute, exchange, gpo, nb = step_time(N, R, a)
+            scale = R if kind == "strong" else 1
+            eff, hidden = base / (scale * (compute + exchange)), base / (scale * compute)
+            curves.setdefault(label, []).append((R, eff, hidden))
+            print(f"| {label} | {R} | {N / R:.3g} | {gpo:.2f} | {nb} | {eff:.2f} | {hidden:.2f} |")
     if a.png:
         import matplotlib
         matplotlib.use("Agg")
@@ -170,8 +184,8 @@ def main():
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         for (label, pts), colour in zip(curves.items(), ("C0", "C1", "C2")):
             R, eff, teff = zip(*pts)
-            ax.semilogx(R, eff, "o-", color=colour, label=f"{label}: ksph's halo")
-            ax.semilogx(R, teff, "s--", color=colour, label=f"{label}: tight halo")
+            ax.semilogx(R, eff, "o-", color=colour, label=label)
+            ax.semilogx(R, teff, "s--", color=colour, label=f"{label}, exchange hidden")
         ax.axhline(0.6, color="grey", lw=0.8, ls=":")
         ax.text(1.2, 0.62, "SWIFT: > 60 % strong, 512-fold cores (Schaller+ 2016)", fontsize=7, color="grey")
         ax.set_xlabel("MPI ranks (one core each)")

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "neighbors/shape_windows.hpp"
 
@@ -49,12 +50,13 @@ namespace detail {
 inline constexpr int kMinSlabs = 4;
 
 // One window ahead of i, from slot `begin`: i's sums as in window_sums, j's
-// added into the scratch sums. Lanes past the window's end add nothing; Masked
-// keeps them from storing at all, for the rare window whose padding reaches
-// slots another thread may write. (Unmasked is ~1.5x faster: a load after a
-// masked store to the same place cannot take the stored value directly, and
-// the next particle's window reads just what this one wrote.)
-template <bool Masked, int Dim, class Eval>
+// added into the sums `out`. Lanes past the window's end add zero, so they
+// store the value they loaded: the caller points `out` at a private copy
+// where those slots may belong to another thread. (No masked store: a load
+// after one cannot take the stored value directly, ~1.5x slower, and g++
+// contracts multiply-adds differently in a masked loop, so a window would
+// round differently depending on what follows it in memory.)
+template <int Dim, class Eval>
 inline void window_sums_sym(const Eval& ev, const typename Eval::I& iv,
                             const Real* const (&jp)[Counts<Eval>::NJ1], const Coord* const (&xp)[Dim],
                             const Window<Dim>& w, int begin, Real R2, SumsOf<Eval>& acc,
@@ -93,8 +95,8 @@ inline void window_sums_sym(const Eval& ev, const typename Eval::I& iv,
     ev.pair_sym(ivl, jv, dx, r2, mirror, cs, cm, cj, cmj);
     KSPH_ALL_SUMS
 // clang-format off
-#define KSPH_SCATTER_SUM(k) if constexpr (NS > k) if (!Masked || live) o##k[j] += m ? cj[k] : Real(0);
-#define KSPH_SCATTER_MAX(k) if constexpr (NM > k) if (!Masked || live) q##k[j] = m && cmj[k] > q##k[j] ? cmj[k] : q##k[j];
+#define KSPH_SCATTER_SUM(k) if constexpr (NS > k) o##k[j] += m ? cj[k] : Real(0);
+#define KSPH_SCATTER_MAX(k) if constexpr (NM > k) q##k[j] = m && cmj[k] > q##k[j] ? cmj[k] : q##k[j];
     KSPH_SCATTER_SUM(0) KSPH_SCATTER_SUM(1) KSPH_SCATTER_SUM(2) KSPH_SCATTER_SUM(3) KSPH_SCATTER_SUM(4)
     KSPH_SCATTER_SUM(5) KSPH_SCATTER_SUM(6) KSPH_SCATTER_SUM(7) KSPH_SCATTER_SUM(8) KSPH_SCATTER_SUM(9)
     KSPH_SCATTER_SUM(10) KSPH_SCATTER_SUM(11) KSPH_SCATTER_MAX(0) KSPH_SCATTER_MAX(1)
@@ -167,6 +169,7 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
         const int top1 = hi1 == n ? n + pad : hi1, top2 = hi2 == n ? n + pad : hi2;
         return (b >= first && ee <= top1) || (b >= lo2 && ee <= top2);
       };
+      std::vector<Real> bounce;  // an unsafe window's sums (below)
       for (int i = first; i < last; ++i) {
         const auto iv = ev.load_i(i);
         double xi[Dim];
@@ -191,10 +194,28 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
           if (order < 0) return;
           const int begin = order > 0 ? w.begin : std::max(w.begin, i + 1);
           if (begin >= w.end || (ghost_i && ob(w.end) == ob(begin))) return;
-          if (safe(begin, w.end))
-            window_sums_sym<false, Dim>(ev, iv, L.jp, L.xp, w, begin, R2, acc, out);
-          else
-            window_sums_sym<true, Dim>(ev, iv, L.jp, L.xp, w, begin, R2, acc, out);
+          if (safe(begin, w.end)) {
+            window_sums_sym<Dim>(ev, iv, L.jp, L.xp, w, begin, R2, acc, out);
+            return;
+          }
+          // The padding lanes would store into slots another thread may be
+          // writing: the same loop, so the same rounding, on a copy of the
+          // window's sums (whether a window needs it depends on the slots
+          // after it, so on which ghosts a rank holds; its result must not).
+          const int len = w.end - begin, span = len + kSimdWidth;
+          bounce.resize(static_cast<std::size_t>(NCOL) * span);
+          Real* copy[NCOL];
+          for (int k = 0; k < NCOL; ++k) {
+            copy[k] = nullptr;
+            if (!out[k]) continue;
+            Real* c = bounce.data() + static_cast<std::size_t>(k) * span;
+            std::copy(out[k] + begin, out[k] + w.end, c);
+            std::fill(c + len, c + span, Real(0));
+            copy[k] = c - begin;  // indexed by slot, as out[k]
+          }
+          window_sums_sym<Dim>(ev, iv, L.jp, L.xp, w, begin, R2, acc, copy);
+          for (int k = 0; k < NCOL; ++k)
+            if (out[k]) std::copy(copy[k] + begin, copy[k] + w.end, out[k] + begin);
         });
         for (int k = 0; k < NS; ++k) out[k][i] += acc.sum[k];
         for (int k = 0; k < NM; ++k) out[NS + k][i] = std::max(out[NS + k][i], acc.max[k]);

@@ -7,7 +7,8 @@
 //   migrate      after a drift: particles whose domain cell belongs to
 //                another rank move there with every attribute
 //   rebalance    a new cut when one rank holds too much of the work
-//   add_ghosts   owned particles first, ghosts after (whole records)
+//   add_ghosts   owned particles first, ghosts after (whole records): each
+//                particle within the halo width of another rank's cells
 //   locate       after the cell list reordered the particles: where the
 //                owned particles, the sent ones and the ghosts now sit
 //   refresh      the ghosts take their owners' new values of some fields
@@ -199,17 +200,23 @@ class Distribution {
   double imbalance() const { return imbalance_; }
   long recuts() const { return recuts_; }
 
-  // Ghosts: every owned particle whose domain cell lies within `width` (per
-  // axis) of another rank's cell goes there; they arrive after the owned ones.
+  // Ghosts: every owned particle within `width` (per axis) of another rank's
+  // domain cells goes there; they arrive after the owned ones.
   void add_ghosts(Particles& ps, double width) {
     n_own_ = static_cast<int>(ps.size());
-    map_.set_halo_width(width);
+    map_.set_halo_width(width, comm_.rank());
     const auto hc = cells_of(ps, n_own_);
-    const auto& off = map_.halo_offsets();
-    const auto& ranks = map_.halo_ranks();
+    const auto& off = map_.halo_target_offsets();
+    const auto& targets = map_.halo_targets();
+    const auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.position());
     std::vector<std::vector<int>> to(comm_.size());
-    for (int i = 0; i < n_own_; ++i)
-      for (int k = off[hc[i]]; k < off[hc[i] + 1]; ++k) to[ranks[k]].push_back(i);
+    for (int i = 0; i < n_own_; ++i) {
+      if (off[hc[i]] == off[hc[i] + 1]) continue;
+      double xi[Dim];
+      for (int d = 0; d < Dim; ++d) xi[d] = hx(i, d);
+      for (int k = off[hc[i]]; k < off[hc[i] + 1]; ++k)
+        if (map_.within_halo(targets[k], xi)) to[targets[k].rank].push_back(i);
+    }
     send_.clear();
     rows_to_.assign(comm_.size(), 0);
     for (int r = 0; r < comm_.size(); ++r) {

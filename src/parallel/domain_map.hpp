@@ -3,12 +3,11 @@
 // axis) ordered along a Morton curve and cut into contiguous pieces of equal
 // work (parallel/work_model.hpp), so each rank holds a compact region and a
 // cut moves only a few cells. Also, per domain cell, the other ranks whose cells lie within a
-// halo width W of it (per axis, minimum image on periodic axes): a particle
-// in the cell is sent to each of them as a ghost.
+// halo width W of it (per axis, minimum image on periodic axes) and those
+// cells' boxes: a particle within W of one of them is sent there as a ghost.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -89,49 +88,91 @@ class DomainMap {
     return load;
   }
 
-  // For each domain cell, the ranks other than its owner with a cell within
-  // width w along every axis (recomputed only when w changes).
-  void set_halo_width(double w) {
-    if (w == halo_width_) return;
+  // For each domain cell that rank `me` owns, the other ranks with a cell
+  // within width w of it along every axis, and those cells' boxes (in the
+  // frame of the cell: periodic images placed beside it, open beyond a wall,
+  // where clamped particles sit). Recomputed only when w or the cut changes.
+  void set_halo_width(double w, int me) {
+    if (w == halo_width_ && me == halo_rank_) return;
     halo_width_ = w;
-    std::vector<int> offsets(cells_ + 1, 0), list;
+    halo_rank_ = me;
+    target_offsets_.assign(cells_ + 1, 0);
+    targets_.clear();
+    boxes_.clear();
+    double cw[Dim];
     int reach[Dim];
     for (int d = 0; d < Dim; ++d) {
-      const double cw = box_.extent[d] / grid_.n;
-      reach[d] = std::min(grid_.n, static_cast<int>(std::floor(w / cw)) + 1);
+      cw[d] = box_.extent[d] / grid_.n;
+      reach[d] = std::min(grid_.n, static_cast<int>(std::floor(w / cw[d])) + 1);
     }
+    std::vector<std::vector<double>> near(ranks_);  // per rank: its boxes near cell c
     for (int c = 0; c < cells_; ++c) {
+      target_offsets_[c + 1] = target_offsets_[c];
+      if (owner_host_[c] != me) continue;
       int cc[Dim];
       int rest = c;
       for (int d = 0; d < Dim; ++d) cc[d] = rest % grid_.n, rest /= grid_.n;
-      std::set<int> near;
+      for (auto& b : near) b.clear();
       int o[Dim];
       for (int d = 0; d < Dim; ++d) o[d] = -reach[d];
       for (;;) {
         bool inside = true;
         int idx = 0;
+        double lo[Dim], hi[Dim];
         for (int d = Dim - 1; d >= 0; --d) {
-          int q = cc[d] + o[d];
+          const int img = cc[d] + o[d];
+          int q = img;
           if (box_.periodic[d])
             q = ((q % grid_.n) + grid_.n) % grid_.n;
           else if (q < 0 || q >= grid_.n)
             inside = false;
           idx = idx * grid_.n + q;
+          lo[d] = box_.lo[d] + img * cw[d];
+          hi[d] = lo[d] + cw[d];
+          if (!box_.periodic[d] && q == 0) lo[d] = -HUGE_VAL;
+          if (!box_.periodic[d] && q == grid_.n - 1) hi[d] = HUGE_VAL;
         }
-        if (inside && owner_host_[idx] != owner_host_[c]) near.insert(owner_host_[idx]);
+        if (inside && owner_host_[idx] != me) {
+          auto& b = near[owner_host_[idx]];
+          b.insert(b.end(), lo, lo + Dim);
+          b.insert(b.end(), hi, hi + Dim);
+        }
         int d = 0;
         while (d < Dim && ++o[d] > reach[d]) o[d] = -reach[d], ++d;
         if (d == Dim) break;
       }
-      list.insert(list.end(), near.begin(), near.end());
-      offsets[c + 1] = static_cast<int>(list.size());
+      for (int r = 0; r < ranks_; ++r) {
+        if (near[r].empty()) continue;
+        const int first = static_cast<int>(boxes_.size() / (2 * Dim));
+        boxes_.insert(boxes_.end(), near[r].begin(), near[r].end());
+        targets_.push_back({r, first, static_cast<int>(boxes_.size() / (2 * Dim))});
+      }
+      target_offsets_[c + 1] = static_cast<int>(targets_.size());
     }
-    halo_offsets_ = offsets;
-    halo_ranks_ = list;
   }
-  // ranks (ascending) that take the particles of domain cell c as ghosts
-  const std::vector<int>& halo_offsets() const { return halo_offsets_; }
-  const std::vector<int>& halo_ranks() const { return halo_ranks_; }
+
+  // A rank that may take some particles of a domain cell as ghosts, and its
+  // nearby cells' boxes (boxes first..last).
+  struct HaloTarget {
+    int rank, first, last;
+  };
+  // targets of cell c: halo_targets()[halo_target_offsets()[c] .. [c + 1]), ranks ascending
+  const std::vector<int>& halo_target_offsets() const { return target_offsets_; }
+  const std::vector<HaloTarget>& halo_targets() const { return targets_; }
+  // A point is within the halo of target t when it lies within w of one of its
+  // boxes along every axis: the rank's particles search at most w per axis
+  // (their support and the one cell a window may reach past it), so every
+  // particle of every window they sweep is there, as on one rank.
+  bool within_halo(const HaloTarget& t, const double (&x)[Dim]) const {
+    for (int b = t.first; b < t.last; ++b) {
+      const double* lo = &boxes_[2 * Dim * b];
+      const double* hi = lo + Dim;
+      bool near = true;
+      for (int d = 0; d < Dim && near; ++d) near = x[d] >= lo[d] - halo_width_ && x[d] <= hi[d] + halo_width_;
+      if (near) return true;
+    }
+    return false;
+  }
 
  private:
   std::uint64_t key(int c) const {
@@ -146,9 +187,12 @@ class DomainMap {
   Box<Dim> box_{};
   int ranks_ = 1, cells_ = 1;
   DomainGrid<Dim> grid_{};
-  std::vector<int> morton_, owner_host_, halo_offsets_, halo_ranks_;
+  std::vector<int> morton_, owner_host_, target_offsets_;
+  std::vector<HaloTarget> targets_;
+  std::vector<double> boxes_;  // per box: lo[Dim], hi[Dim]
   IndexView<Space> owner_;
   double halo_width_ = -1.0;
+  int halo_rank_ = -1;
 };
 
 }  // namespace ksph
