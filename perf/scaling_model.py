@@ -5,25 +5,25 @@ predicts, for a uniform periodic 3D box, from the code's own domain rules.
     /usr/bin/python3 perf/scaling_model.py              # the check, then the predictions
     /usr/bin/python3 perf/scaling_model.py --latency 1.5e-6 --bandwidth 12e9 --png out.png
 
-Halo (exact for ksph's rules, src/parallel/domain_map.hpp): 2^b domain cells
-per axis (the smallest b with >= 64 cells per rank), in Morton order, cut at
-equal counts; a domain cell's particles go as ghosts to every other rank that
-owns a cell within floor(W / cell) + 1 cells along every axis, W the halo
-width. W = w * (mean spacing), w measured by the pair census (5.186 spacings
-for the blast's cubic spline at 48 neighbours: 0.3241, 0.2161, 0.1621 at
-16^3, 24^3, 32^3). "tight" is the surface-to-volume halo a per-particle
-selection would send: the particles within W of a rank's (cubic) region,
-(L + 2w)^3 - L^3 for L = (N / R)^(1/3) spacings.
+Halo (ksph's rules, src/parallel/domain_map.hpp, for a uniform density): 2^b
+domain cells per axis (the smallest b with >= 64 cells per rank), in Morton
+order, cut at equal counts; a particle goes as a ghost to every other rank
+with a domain cell within W of it along every axis, W the halo width.
+W = w * (mean spacing), w measured by the pair census (5.186 spacings for the
+blast's cubic spline at 48 neighbours: 0.3241, 0.2161, 0.1621 at 16^3, 24^3,
+32^3). Checked against the census's ghost counts on 2 and 3 ranks.
 
 Step time of the slowest rank (every phase ends in a collective):
-    T = t_p (owned + ghosts) + X (neighbour ranks) latency
+    T = t_p owned + t_g ghosts + X (neighbour ranks) latency
         + bytes_per_ghost * ghosts * (X_bytes / bandwidth + pack)
-t_p: one evaluation's seconds per particle on one core (the half shell runs
-over owned and ghost particles alike, ghost-ghost pairs included); X: the
-messages per step (migration, ghosts, three refreshes); pack: seconds per
-byte to pack and unpack (measured here, where the transfer is shared memory).
-The defaults are this machine's measurements (perf/README.md, "A scaling
-model"); --latency and --bandwidth describe the cluster.
+t_p: one evaluation's seconds per particle on one core; t_g: a ghost's share,
+its force-pass seconds per particle on one rank (ghosts run no density pass,
+and the half shell skips the windows of a ghost that hold no owned
+particle); X: the messages per step (migration, ghosts, refreshes); pack:
+seconds per byte to pack and unpack (fitted to the 2-rank box here, where the
+transfer is shared memory). The defaults are this machine's measurements
+(perf/README.md, "A scaling model"); --latency and --bandwidth describe the
+cluster.
 """
 import argparse
 import math
@@ -31,10 +31,10 @@ import sys
 
 import numpy as np
 
-# measured on this machine (2026-12-16): see perf/README.md
+# measured on this machine (2026-12-17): see perf/README.md
 CENSUS = {(16, 2): 4096, (16, 3): 8192, (24, 2): 11520, (24, 3): 24856, (32, 2): 20480, (32, 3): 47920}
-BOX32 = dict(n=32, evaluations=9, one_rank_compute=1.21, two_rank_compute=(1.050, 1.047),
-             two_rank_exchange=(0.280, 0.279))
+BOX32 = dict(n=32, evaluations=9, one_rank_compute=1.217, one_rank_force=0.639, two_rank_compute=(0.812, 0.813),
+             two_rank_exchange=(0.225, 0.224))
 
 
 def domain_bits(ranks, dim=3):
@@ -114,7 +114,7 @@ def step_time(N, ranks, a):
     owned, ghosts, neighbours = halo(N, ranks, a.spacings)
     k = int(np.argmax(owned + ghosts))
     g = ghosts[k]
-    compute = a.t_particle * (owned[k] + g)
+    compute = a.t_particle * owned[k] + a.t_ghost * g
     exchange = a.messages * neighbours[k] * a.latency + a.bytes_per_ghost * g * (
         a.message_bytes / a.bandwidth + a.pack)
     return compute, exchange, g / owned[k], int(neighbours[k])
@@ -127,6 +127,8 @@ def main():
     p.add_argument("--spacings", type=float, default=5.186, help="halo width in mean particle spacings")
     p.add_argument("--t-particle", type=float, default=BOX32["one_rank_compute"] / (e * n32),
                    help="seconds per particle per evaluation on one core")
+    p.add_argument("--t-ghost", type=float, default=BOX32["one_rank_force"] / (e * n32),
+                   help="seconds per ghost per evaluation: its force-pass share (no density pass)")
     p.add_argument("--bytes-per-ghost", type=float, default=184 + 9 * 8,
                    help="record (184 B: the box's fields) + refreshed values (9 doubles) per ghost")
     p.add_argument("--messages", type=int, default=5, help="exchanges per step")
@@ -149,7 +151,7 @@ def main():
         worst = max(worst, abs(modelled / measured - 1))
         print(f"| {side}^3 on {ranks} ranks | {measured} | {modelled:.0f} | {modelled / measured:.3f} |")
     t1 = a.t_particle * e * n32
-    model_compute = a.t_particle * e * (owned[0] + g[0])
+    model_compute = e * (a.t_particle * owned[0] + a.t_ghost * g[0])
     model_exchange = e * a.bytes_per_ghost * g[0] * a.pack  # pack is fitted to this run: equal by construction
     mc, mx = np.mean(BOX32["two_rank_compute"]), np.mean(BOX32["two_rank_exchange"])
     print(f"\nbox 32^3, 8 steps + the first evaluation, 1 thread per rank: 1 rank {t1:.2f} s of compute;"
@@ -160,7 +162,7 @@ def main():
         return 1
 
     print(f"\n## Predictions (latency {a.latency:.1e} s, bandwidth {a.bandwidth:.1e} B/s, "
-          f"t_p {a.t_particle:.2e} s, {a.bytes_per_ghost:.0f} B per ghost)\n")
+          f"t_p {a.t_particle:.2e} s, t_g {a.t_ghost:.2e} s, {a.bytes_per_ghost:.0f} B per ghost)\n")
     ranks_list = [1, 2, 8, 64, 512, 4096]
     curves = {}
     print("| run | ranks | particles per rank | ghosts per owned | neighbour ranks | efficiency | "
