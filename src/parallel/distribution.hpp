@@ -314,13 +314,22 @@ class Distribution {
   template <class Pack, class Unpack>
   void refresh_columns(int cols, const Pack& pack, const Unpack& unpack) {
     const int sent = static_cast<int>(send_.size());
-    RecordBuffer<Space> out(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::refresh_out"),
-                            std::max(1, sent), cols);
+    const RecordBuffer<Space> out = buffer(out_store_, sent, cols, "ksph::dist::out");
     pack(out, sent);
-    RecordBuffer<Space> in(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::refresh_in"),
-                           std::max(1, n_ghost_), cols);
+    const RecordBuffer<Space> in = buffer(in_store_, n_ghost_, cols, "ksph::dist::in");
     transfer(out, rows_to_, in, rows_from_, cols);
     unpack(in);
+  }
+
+  // rows x cols of a message buffer kept between exchanges: a fresh allocation
+  // each time faulted its pages in again (on one node most of the exchange).
+  // Valid until the next call with the same store.
+  using Store = Kokkos::View<double*, typename Space::memory_space>;
+  static RecordBuffer<Space> buffer(Store& store, long rows, int cols, const char* name) {
+    const std::size_t need = static_cast<std::size_t>(std::max(1L, rows)) * cols;
+    if (store.extent(0) < need)
+      store = Store(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)), need + need / 4);
+    return RecordBuffer<Space>(store.data(), std::max(1L, rows), cols);
   }
 
   static void grow(IndexView<Space>& v, int n, const char* name) {
@@ -337,12 +346,10 @@ class Distribution {
     long got = 0;
     for (long c : rows_from) got += c;
     const int cols = Records::columns(ps);
-    RecordBuffer<Space> out(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::records_out"),
-                            std::max<std::size_t>(1, idx.size()), cols);
+    const RecordBuffer<Space> out = buffer(out_store_, static_cast<long>(idx.size()), cols, "ksph::dist::out");
     if (!idx.empty())
       Records::pack(ps, detail::to_device<Space>(idx, "ksph::dist::pack"), static_cast<int>(idx.size()), out);
-    in = RecordBuffer<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::records_in"),
-                             std::max<long>(1, got), cols);
+    in = buffer(in_store_, got, cols, "ksph::dist::in");
     transfer(out, rows_to, in, rows_from, cols);
     return static_cast<int>(got);
   }
@@ -397,6 +404,7 @@ class Distribution {
   std::vector<int> send_;
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_, owned_before_;
+  Store out_store_, in_store_;  // message buffers (buffer())
   long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, recuts_ = 0;
   long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;
