@@ -346,7 +346,8 @@ class Distribution {
     long got = 0;
     for (long c : rows_from) got += c;
     const int cols = Records::columns(ps);
-    const RecordBuffer<Space> out = buffer(out_store_, static_cast<long>(idx.size()), cols, "ksph::dist::out");
+    const RecordBuffer<Space> out =
+        buffer(out_store_, static_cast<long>(idx.size()), cols, "ksph::dist::out");
     if (!idx.empty())
       Records::pack(ps, detail::to_device<Space>(idx, "ksph::dist::pack"), static_cast<int>(idx.size()), out);
     in = buffer(in_store_, got, cols, "ksph::dist::in");

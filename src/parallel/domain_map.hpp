@@ -79,7 +79,7 @@ class DomainMap {
     auto h = Kokkos::create_mirror_view(owner_);
     for (int c = 0; c < cells_; ++c) h(c) = owner_host_[c];
     Kokkos::deep_copy(owner_, h);
-    halo_width_ = -1.0;
+    halo_valid_ = false;
   }
   // The weight each rank holds under the current cut.
   std::vector<double> loads(const std::vector<double>& weights) const {
@@ -91,20 +91,23 @@ class DomainMap {
   // For each domain cell that rank `me` owns, the other ranks with a cell
   // within width w of it along every axis, and those cells' boxes (in the
   // frame of the cell: periodic images placed beside it, open beyond a wall,
-  // where clamped particles sit). Recomputed only when w or the cut changes.
+  // where clamped particles sit). The lists are rebuilt only when the cut or
+  // the cells within reach change (w changes at every evaluation, they rarely).
   void set_halo_width(double w, int me) {
-    if (w == halo_width_ && me == halo_rank_) return;
-    halo_width_ = w;
-    halo_rank_ = me;
-    target_offsets_.assign(cells_ + 1, 0);
-    targets_.clear();
-    boxes_.clear();
     double cw[Dim];
     int reach[Dim];
     for (int d = 0; d < Dim; ++d) {
       cw[d] = box_.extent[d] / grid_.n;
       reach[d] = std::min(grid_.n, static_cast<int>(std::floor(w / cw[d])) + 1);
     }
+    halo_width_ = w;
+    if (halo_valid_ && me == halo_rank_ && std::equal(reach, reach + Dim, halo_reach_)) return;
+    halo_valid_ = true;
+    halo_rank_ = me;
+    std::copy(reach, reach + Dim, halo_reach_);
+    target_offsets_.assign(cells_ + 1, 0);
+    targets_.clear();
+    boxes_.clear();
     std::vector<std::vector<double>> near(ranks_);  // per rank: its boxes near cell c
     for (int c = 0; c < cells_; ++c) {
       target_offsets_[c + 1] = target_offsets_[c];
@@ -192,7 +195,8 @@ class DomainMap {
   std::vector<double> boxes_;  // per box: lo[Dim], hi[Dim]
   IndexView<Space> owner_;
   double halo_width_ = -1.0;
-  int halo_rank_ = -1;
+  int halo_rank_ = -1, halo_reach_[Dim] = {};
+  bool halo_valid_ = false;  // the target lists hold halo_rank_'s cells within halo_reach_
 };
 
 }  // namespace ksph
