@@ -271,19 +271,28 @@ class Distribution {
           (detail::unpack_column<Space>(views, ghost_slots_, 0, n_ghost_, in, col++), ...);
         });
   }
-  // The same for a list of Views of one type chosen at run time.
+  // The same for a list of contiguous 1D Views of one type chosen at run time,
+  // up to kFusedColumns per kernel (whole rows of the message at once).
   template <class View>
   void refresh(const std::vector<View>& views) {
+    static_assert(View::rank == 1, "one value per particle");
     if (views.empty()) return;
+    using T = typename View::non_const_value_type;
+    const int cols = static_cast<int>(views.size());
+    auto group = [&](int c0) {
+      detail::ColumnPointers<T> c{};
+      for (; c.n < detail::kFusedColumns && c0 + c.n < cols; ++c.n) c.p[c.n] = views[c0 + c.n].data();
+      return c;
+    };
     refresh_columns(
-        static_cast<int>(views.size()),
+        cols,
         [&](const RecordBuffer<Space>& out, int sent) {
-          for (std::size_t c = 0; c < views.size(); ++c)
-            detail::pack_column<Space>(views[c], send_slots_, sent, out, static_cast<int>(c));
+          for (int c0 = 0; c0 < cols; c0 += detail::kFusedColumns)
+            detail::pack_columns<Space>(group(c0), send_slots_, sent, out, c0);
         },
         [&](const RecordBuffer<Space>& in) {
-          for (std::size_t c = 0; c < views.size(); ++c)
-            detail::unpack_column<Space>(views[c], ghost_slots_, 0, n_ghost_, in, static_cast<int>(c));
+          for (int c0 = 0; c0 < cols; c0 += detail::kFusedColumns)
+            detail::unpack_columns<Space>(group(c0), ghost_slots_, n_ghost_, in, c0);
         });
   }
 

@@ -43,18 +43,32 @@ void unpack_column(const View& a, const IndexView<Space>& at, int first, int cou
       "ksph::records::unpack", Kokkos::RangePolicy<Space>(0, count),
       KOKKOS_LAMBDA(int k) { a(listed ? at(k) : first + k) = static_cast<T>(buf(k, col)); });
 }
-template <class Space>
-void pack_ids(const IdView<Space>& a, const IndexView<Space>& idx, int count, const RecordBuffer<Space>& buf,
-              int col) {
+// Several contiguous columns in one kernel (a refresh's fields side by side).
+inline constexpr int kFusedColumns = 8;
+template <class T>
+struct ColumnPointers {
+  T* p[kFusedColumns];
+  int n;
+};
+// buf(k, col + c) = p[c][idx(k)] for k < count
+template <class Space, class T>
+void pack_columns(const ColumnPointers<T>& c, const IndexView<Space>& idx, int count,
+                  const RecordBuffer<Space>& buf, int col) {
   Kokkos::parallel_for(
-      "ksph::records::pack_ids", Kokkos::RangePolicy<Space>(0, count),
-      KOKKOS_LAMBDA(int k) { buf(k, col) = id_bits(a(idx(k))); });
+      "ksph::records::pack_columns", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
+        const int i = idx(k);
+        for (int r = 0; r < c.n; ++r) buf(k, col + r) = static_cast<double>(c.p[r][i]);
+      });
 }
-template <class Space>
-void unpack_ids(const IdView<Space>& a, int first, int count, const RecordBuffer<Space>& buf, int col) {
+// p[c][at(k)] = buf(k, col + c) for k < count
+template <class Space, class T>
+void unpack_columns(const ColumnPointers<T>& c, const IndexView<Space>& at, int count,
+                    const RecordBuffer<Space>& buf, int col) {
   Kokkos::parallel_for(
-      "ksph::records::unpack_ids", Kokkos::RangePolicy<Space>(0, count),
-      KOKKOS_LAMBDA(int k) { a(first + k) = bits_id(buf(k, col)); });
+      "ksph::records::unpack_columns", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
+        const int i = at(k);
+        for (int r = 0; r < c.n; ++r) c.p[r][i] = static_cast<T>(buf(k, col + r));
+      });
 }
 }  // namespace detail
 
@@ -71,39 +85,54 @@ struct ParticleRecords {
     return c;
   }
 
+  // Every allocated attribute as a pointer to its values, in record order (a
+  // component of a LayoutLeft vector is contiguous), so that one kernel moves
+  // whole rows: a kernel per column wrote one value into every row's cache
+  // line and went through the buffer once per column.
+  struct Columns {
+    static constexpr int kMaxReal = kScalarCount + kVectorCount * Dim;
+    ParticleId* ids;
+    Coord* coord[Dim];
+    Real* real[kMaxReal];
+    int n_real;
+  };
+  static Columns columns_of(const Particles& ps) {
+    Columns c{};
+    c.ids = ps.ids().data();
+    for (int d = 0; d < Dim; ++d) c.coord[d] = ps.position().data() + d * ps.position().stride(1);
+    for (int f = 0; f < kScalarCount; ++f)
+      if (ps.has(static_cast<Scalar>(f))) c.real[c.n_real++] = ps.scalar(static_cast<Scalar>(f)).data();
+    for (int f = 0; f < kVectorCount; ++f)
+      if (f != static_cast<int>(Vector::Position) && ps.has(static_cast<Vector>(f))) {
+        const auto v = ps.vector(static_cast<Vector>(f));
+        for (int d = 0; d < Dim; ++d) c.real[c.n_real++] = v.data() + d * v.stride(1);
+      }
+    return c;
+  }
+
   // Rows 0..count-1 of buf from particles idx(0..count-1).
   static void pack(const Particles& ps, const IndexView<Space>& idx, int count,
                    const RecordBuffer<Space>& buf) {
-    int col = 0;
-    detail::pack_ids<Space>(ps.ids(), idx, count, buf, col++);
-    for (int d = 0; d < Dim; ++d)
-      detail::pack_column<Space>(Kokkos::subview(ps.position(), Kokkos::ALL, d), idx, count, buf, col++);
-    for (int f = 0; f < kScalarCount; ++f)
-      if (ps.has(static_cast<Scalar>(f)))
-        detail::pack_column<Space>(ps.scalar(static_cast<Scalar>(f)), idx, count, buf, col++);
-    for (int f = 0; f < kVectorCount; ++f)
-      if (f != static_cast<int>(Vector::Position) && ps.has(static_cast<Vector>(f)))
-        for (int d = 0; d < Dim; ++d)
-          detail::pack_column<Space>(Kokkos::subview(ps.vector(static_cast<Vector>(f)), Kokkos::ALL, d), idx,
-                                     count, buf, col++);
+    const Columns c = columns_of(ps);
+    Kokkos::parallel_for(
+        "ksph::records::pack", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
+          const int i = idx(k);
+          buf(k, 0) = detail::id_bits(c.ids[i]);
+          for (int d = 0; d < Dim; ++d) buf(k, 1 + d) = c.coord[d][i];
+          for (int r = 0; r < c.n_real; ++r) buf(k, 1 + Dim + r) = static_cast<double>(c.real[r][i]);
+        });
   }
 
   // Particles first..first+count-1 from rows 0..count-1 of buf (ps already holds them).
   static void unpack(const Particles& ps, const RecordBuffer<Space>& buf, int first, int count) {
-    const IndexView<Space> none;
-    int col = 0;
-    detail::unpack_ids<Space>(ps.ids(), first, count, buf, col++);
-    for (int d = 0; d < Dim; ++d)
-      detail::unpack_column<Space>(Kokkos::subview(ps.position(), Kokkos::ALL, d), none, first, count, buf,
-                                   col++);
-    for (int f = 0; f < kScalarCount; ++f)
-      if (ps.has(static_cast<Scalar>(f)))
-        detail::unpack_column<Space>(ps.scalar(static_cast<Scalar>(f)), none, first, count, buf, col++);
-    for (int f = 0; f < kVectorCount; ++f)
-      if (f != static_cast<int>(Vector::Position) && ps.has(static_cast<Vector>(f)))
-        for (int d = 0; d < Dim; ++d)
-          detail::unpack_column<Space>(Kokkos::subview(ps.vector(static_cast<Vector>(f)), Kokkos::ALL, d),
-                                       none, first, count, buf, col++);
+    const Columns c = columns_of(ps);
+    Kokkos::parallel_for(
+        "ksph::records::unpack", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
+          const int i = first + k;
+          c.ids[i] = detail::bits_id(buf(k, 0));
+          for (int d = 0; d < Dim; ++d) c.coord[d][i] = buf(k, 1 + d);
+          for (int r = 0; r < c.n_real; ++r) c.real[r][i] = static_cast<Real>(buf(k, 1 + Dim + r));
+        });
   }
 };
 
