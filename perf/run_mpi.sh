@@ -3,7 +3,8 @@
 # 2 ranks x 1 thread, alternated in one run (the median of R repeats each),
 # with the particles compared bit for bit (by id) between the two.
 #
-#   bash perf/run_mpi.sh [REPEATS]      (default 3; needs build/openmp with MPI)
+#   bash perf/run_mpi.sh [REPEATS]         (default 3; needs build/openmp with MPI)
+#   bash perf/run_mpi.sh REPEATS large     issue 18's sizes: the 3D box 64^3, Sedov 50^3
 #
 # Prints a table: wall seconds of the step loop (summary.json wall_seconds),
 # the 2x1 / 1x2 ratio, the exchange phase's share on rank 0, and whether the
@@ -23,6 +24,13 @@ cases=(
   "kh2d_128|$root/inputs/kelvin_helmholtz_2d.toml|--set initial.n=128 --set time.end=0.2"
   "sod1d_3200|$root/inputs/sod_1d.toml|--set initial.n_left=3200 --set time.end=0.05"
 )
+if [ "${2:-}" = large ]; then
+  cases=(
+    "box3d_64|$root/inputs/uniform_box_3d.toml|--set initial.n=64 --set time.end=0.03"
+    "sedov3d_50|$root/inputs/sedov_blast_3d.toml|--set initial.n=50 --set physics.time_steps=global --set time.end=0.02"
+    "sedov3d_50_steps|$root/inputs/sedov_blast_3d.toml|--set initial.n=50 --set time.end=0.02"
+  )
+fi
 printf "| case | particles | steps | 1x2 wall s | 2x1 wall s | 2x1 / 1x2 | exchange share (2x1) | bitwise |\n|---|---|---|---|---|---|---|---|\n"
 for c in "${cases[@]}"; do
   IFS='|' read -r name scene args <<<"$c"

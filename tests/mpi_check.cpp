@@ -192,7 +192,7 @@ int neighbours(const InitialConditions<Dim>& ic, const std::string& out, bool th
 int pair_census(const std::string& out) {
   using K = CubicSpline<3>;
   const char* e = std::getenv("MPI_CHECK_N");
-  const int side = e ? std::atoi(e) : 16;
+  const int side = e ? std::atoi(e) : 24;  // 24^3: a halo that holds part of the other ranks (16^3: all)
   Box<3> b;
   b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
   const auto ic = make_uniform_box<3>(b, side, 1.0, 1.0, Placement::Jittered, 0.3, 7, 1.2348);
