@@ -31,10 +31,10 @@ import sys
 
 import numpy as np
 
-# measured on this machine (2026-12-17): see perf/README.md
+# measured on this machine (2026-12-17, after the kept buffers and row-wise packing): see perf/README.md
 CENSUS = {(16, 2): 4096, (16, 3): 8192, (24, 2): 11520, (24, 3): 24856, (32, 2): 20480, (32, 3): 47920}
-BOX32 = dict(n=32, evaluations=9, one_rank_compute=1.217, one_rank_force=0.639, two_rank_compute=(0.812, 0.813),
-             two_rank_exchange=(0.225, 0.224))
+BOX32 = dict(n=32, evaluations=9, one_rank_compute=0.995, one_rank_force=0.521, two_rank_compute=(0.678, 0.678),
+             two_rank_exchange=(0.0247, 0.0268))
 
 
 def domain_bits(ranks, dim=3):
