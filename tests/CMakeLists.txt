@@ -14,6 +14,7 @@ ksph_test(test_neighbors)
 ksph_test(test_loop_shapes)
 ksph_test(test_force_shapes)
 ksph_test(test_cell_list)
+ksph_test(test_domain_map)
 
 # Bitwise reproducibility: the same digest with 1 and 2 OpenMP threads.
 kokkos_check(DEVICES OPENMP RETURN_VALUE _ksph_has_openmp)
@@ -105,7 +106,7 @@ set_tests_properties(switches.what_each_switch_does PROPERTIES LABELS "fast" TIM
 if(KSPH_ENABLE_MPI)
   add_executable(mpi_check mpi_check.cpp)
   target_link_libraries(mpi_check PRIVATE ksph_core)
-  foreach(case neighbours neighbours_walls neighbours_slab pair_census sod1d sod1d_steps shear2d iad2d sedov3d sedov3d_steps
+  foreach(case neighbours neighbours_walls neighbours_slab pair_census sod1d sod1d_steps shear2d iad2d blast2d_iad_steps sedov3d sedov3d_steps
            sedov3d_offcentre_steps flow1d clump1d)
     add_test(NAME mpi.${case} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.py
                                       $<TARGET_FILE:mpi_check> ${MPIEXEC_EXECUTABLE} ${case})

@@ -99,10 +99,17 @@ int run(const InitialConditions<Dim>& ic, const PhysicsOptions& o, int steps, co
   write_state(sim, out, steps);
   if (const auto* d = sim.distribution()) {
     std::printf(
-        "rank %d: %d owned, %ld migrated, %ld ghost rows, %ld halo retries, %ld re-cuts, work imbalance "
-        "%.3f\n",
-        Comm::world().rank(), d->owned_count(), d->migrated(), d->ghost_rows(), sim.halo_retries(),
-        d->recuts(), d->imbalance());
+        "rank %d: %d owned, %ld migrated, %ld ghost rows (%ld halo boxes left out by active regions), %ld "
+        "halo "
+        "retries, %ld re-cuts, work imbalance %.3f\n",
+        Comm::world().rank(), d->owned_count(), d->migrated(), d->ghost_rows(), d->halo_boxes_left_out(),
+        sim.halo_retries(), d->recuts(), d->imbalance());
+    // under individual steps a substep gathers the ghosts around the cells where particles may be
+    // active, not the whole halo (the 1-rank comparison checks that nothing it needed was left out)
+    if (o.individual_steps_active() && Comm::world().sum(d->halo_boxes_left_out()) == 0) {
+      std::fprintf(stderr, "mpi_check: no substep's active region narrowed the halo\n");
+      return 1;
+    }
     if (cuts != Cuts::Any && d->recuts() == 0) {
       std::fprintf(stderr, "mpi_check: the work moved but the domains were never cut again\n");
       return 1;
@@ -307,6 +314,22 @@ int run_case(const std::string& name, const std::string& out) {
     o.gradient = Gradient::IAD;
     o.conductivity_switch = ConductivitySwitch::Sphenix;
     return run<2, WendlandC4<2>>(ic, o, 25, out);
+  }
+  // a 2D blast at (0.5, 0.3) on individual steps with IAD gradients: a force pair reads the IAD
+  // matrix of an inactive neighbour, which that neighbour sums over its own neighbours
+  if (name == "blast2d_iad_steps") {
+    Box<2> b;
+    b.lo = {0, 0}, b.extent = {1, 1}, b.periodic = {true, true};
+    auto ic = make_uniform_box<2>(b, 40, 1.0, 1e-5, Placement::Jittered, 0.2, 5, 1.5);
+    double mass_hot = 0.0;
+    auto hot = [&](std::size_t i) { return std::hypot(ic.x[i][0] - 0.5, ic.x[i][1] - 0.3) < 0.08; };
+    for (std::size_t i = 0; i < ic.size(); ++i)
+      if (hot(i)) mass_hot += ic.m[i];
+    for (std::size_t i = 0; i < ic.size(); ++i)
+      if (hot(i)) ic.P[i] = (5.0 / 3.0 - 1.0) * 1.0 / mass_hot * ic.rho[i];
+    o.gradient = Gradient::IAD;
+    o.individual_steps = true;
+    return run<2, WendlandC4<2>>(ic, o, 0, out, Cuts::Any, 0.01, 2);
   }
   // periodic box, energy in the centre (_offcentre: at z = 0.25, inside the lower half that a
   // cut by particle count gives one of two ranks)

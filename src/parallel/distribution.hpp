@@ -101,7 +101,38 @@ int split_owned(const IndexView<Space>& perm, int n, int n_own, const IndexView<
       });
   return owned;
 }
+// Positions and reach of the particles i < n with due(i), as rows (x, reach) on the host.
+template <int Dim, class Space, class Due, class Reach>
+std::vector<double> host_due_points(const CoordView<Dim, Space>& x, int n, const Due& due,
+                                    const Reach& reach) {
+  int count = 0;
+  Kokkos::parallel_reduce(
+      "ksph::dist::due_count", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int i, int& c) { c += due(i); }, count);
+  Kokkos::View<double**, Kokkos::LayoutRight, typename Space::memory_space> rows(
+      Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::due"), std::max(1, count), Dim + 1);
+  Kokkos::parallel_scan(
+      "ksph::dist::due_points", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i, int& k, bool final) {
+        if (!due(i)) return;
+        if (final) {
+          for (int d = 0; d < Dim; ++d) rows(k, d) = x(i, d);
+          rows(k, Dim) = reach(i);
+        }
+        ++k;
+      });
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows);
+  return std::vector<double>(h.data(), h.data() + static_cast<std::size_t>(count) * (Dim + 1));
+}
 }  // namespace detail
+
+// Where particles may be active at a substep of individual steps: domain cells
+// of every rank (flags), and how many halo widths around them the particles'
+// own neighbourhoods must be whole as well (1 where a pass reads a quantity
+// that an inactive neighbour computes from its neighbours: IAD matrices).
+struct ActiveRegion {
+  std::vector<char> cells;
+  int rings = 0;
+};
 
 template <int Dim, class Space>
 class Distribution {
@@ -200,22 +231,52 @@ class Distribution {
   double imbalance() const { return imbalance_; }
   long recuts() const { return recuts_; }
 
+  // Under individual steps, before add_ghosts: the cells within reach(i) (per
+  // axis) of a due owned particle i (due(i), reach(i): device functors), over
+  // every rank. The limiter wakes the neighbours within a due particle's
+  // support, so every particle active at the substep lies in these cells.
+  template <class Due, class Reach>
+  ActiveRegion active_region(const Particles& ps, const Due& due, const Reach& reach) const {
+    const auto rows =
+        detail::host_due_points<Dim, Space>(ps.position(), static_cast<int>(ps.size()), due, reach);
+    std::vector<char> mine(map_.cells(), 0);
+    for (std::size_t k = 0; k < rows.size(); k += Dim + 1) {
+      double x[Dim];
+      for (int d = 0; d < Dim; ++d) x[d] = rows[k + d];
+      map_.mark_near(mine, x, rows[k + Dim]);
+    }
+    std::vector<long> any(mine.begin(), mine.end());
+    comm_.sum(any);
+    ActiveRegion region;
+    region.cells.resize(any.size());
+    for (std::size_t c = 0; c < any.size(); ++c) region.cells[c] = any[c] > 0;
+    return region;
+  }
+
   // Ghosts: every owned particle within `width` (per axis) of another rank's
-  // domain cells goes there; they arrive after the owned ones.
-  void add_ghosts(Particles& ps, double width) {
+  // domain cells goes there; they arrive after the owned ones. With a region,
+  // only of the region's cells (and `rings` widths around them): the other
+  // cells hold no active particle, and what their particles compute is not used.
+  void add_ghosts(Particles& ps, double width, const ActiveRegion* region = nullptr) {
     n_own_ = static_cast<int>(ps.size());
     map_.set_halo_width(width, comm_.rank());
+    HaloLists<Dim> narrow;
+    if (region) {
+      narrow = map_.halo().narrowed(region->rings ? map_.dilated(region->cells, region->rings * width)
+                                                  : region->cells);
+      halo_boxes_left_out_ += static_cast<long>(map_.halo().box_cells.size() - narrow.box_cells.size());
+    }
+    const HaloLists<Dim>& halo = region ? narrow : map_.halo();
     const auto hc = cells_of(ps, n_own_);
-    const auto& off = map_.halo_target_offsets();
-    const auto& targets = map_.halo_targets();
     const auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.position());
     std::vector<std::vector<int>> to(comm_.size());
     for (int i = 0; i < n_own_; ++i) {
-      if (off[hc[i]] == off[hc[i] + 1]) continue;
+      const int c = hc[i];
+      if (halo.offsets[c] == halo.offsets[c + 1]) continue;
       double xi[Dim];
       for (int d = 0; d < Dim; ++d) xi[d] = hx(i, d);
-      for (int k = off[hc[i]]; k < off[hc[i] + 1]; ++k)
-        if (map_.within_halo(targets[k], xi)) to[targets[k].rank].push_back(i);
+      for (int k = halo.offsets[c]; k < halo.offsets[c + 1]; ++k)
+        if (halo.within(halo.targets[k], xi)) to[halo.targets[k].rank].push_back(i);
     }
     send_.clear();
     rows_to_.assign(comm_.size(), 0);
@@ -311,6 +372,8 @@ class Distribution {
   long migrated() const { return migrated_; }
   long ghost_rows() const { return ghost_rows_; }
   long ghost_sets() const { return ghost_sets_; }
+  // (domain cell, nearby box) pairs of the halo that active regions left out, over the gatherings
+  long halo_boxes_left_out() const { return halo_boxes_left_out_; }
   long bytes_sent() const { return bytes_sent_; }
   long bytes_received() const { return bytes_received_; }
   long messages_sent() const { return messages_sent_; }
@@ -415,7 +478,7 @@ class Distribution {
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_, owned_before_;
   Store out_store_, in_store_;  // message buffers (buffer())
-  long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, recuts_ = 0;
+  long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, halo_boxes_left_out_ = 0, recuts_ = 0;
   long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;
 };

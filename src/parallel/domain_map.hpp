@@ -5,6 +5,8 @@
 // cut moves only a few cells. Also, per domain cell, the other ranks whose cells lie within a
 // halo width W of it (per axis, minimum image on periodic axes) and those
 // cells' boxes: a particle within W of one of them is sent there as a ghost.
+// Under individual steps a region of cells (where particles may be active at a
+// substep) can narrow that to the boxes of the region's cells.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -30,6 +32,55 @@ struct DomainGrid {
       idx = idx * n + c;
     }
     return idx;
+  }
+};
+
+// For each domain cell a rank owns, the other ranks that may take some of its
+// particles as ghosts and their nearby cells' boxes (DomainMap::set_halo_width).
+template <int Dim>
+struct HaloLists {
+  struct Target {
+    int rank, first, last;  // boxes first..last
+  };
+  std::vector<int> offsets;  // targets of cell c: targets[offsets[c] .. offsets[c + 1]), ranks ascending
+  std::vector<Target> targets;
+  std::vector<double> boxes;   // per box: lo[Dim], hi[Dim]
+  std::vector<int> box_cells;  // per box: its domain cell
+  double width = -1.0;
+
+  // A point is within the halo of target t when it lies within the width of
+  // one of its boxes along every axis: the rank's particles search at most that
+  // far per axis (their support and the one cell a window may reach past it),
+  // so every particle of every window they sweep is there, as on one rank.
+  bool within(const Target& t, const double (&x)[Dim]) const {
+    for (int b = t.first; b < t.last; ++b) {
+      const double* lo = &boxes[2 * Dim * b];
+      const double* hi = lo + Dim;
+      bool near = true;
+      for (int d = 0; d < Dim && near; ++d) near = x[d] >= lo[d] - width && x[d] <= hi[d] + width;
+      if (near) return true;
+    }
+    return false;
+  }
+  // The same lists with only the boxes of the region's cells (flags per domain cell).
+  HaloLists narrowed(const std::vector<char>& region) const {
+    HaloLists out;
+    out.width = width;
+    out.offsets.assign(offsets.size(), 0);
+    for (std::size_t c = 0; c + 1 < offsets.size(); ++c) {
+      for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
+        const int first = static_cast<int>(out.box_cells.size());
+        for (int b = targets[k].first; b < targets[k].last; ++b) {
+          if (!region[box_cells[b]]) continue;
+          out.boxes.insert(out.boxes.end(), &boxes[2 * Dim * b], &boxes[2 * Dim * (b + 1)]);
+          out.box_cells.push_back(box_cells[b]);
+        }
+        const int last = static_cast<int>(out.box_cells.size());
+        if (last > first) out.targets.push_back({targets[k].rank, first, last});
+      }
+      out.offsets[c + 1] = static_cast<int>(out.targets.size());
+    }
+    return out;
   }
 };
 
@@ -100,22 +151,26 @@ class DomainMap {
       cw[d] = box_.extent[d] / grid_.n;
       reach[d] = std::min(grid_.n, static_cast<int>(std::floor(w / cw[d])) + 1);
     }
-    halo_width_ = w;
+    halo_.width = w;
     if (halo_valid_ && me == halo_rank_ && std::equal(reach, reach + Dim, halo_reach_)) return;
     halo_valid_ = true;
     halo_rank_ = me;
     std::copy(reach, reach + Dim, halo_reach_);
-    target_offsets_.assign(cells_ + 1, 0);
-    targets_.clear();
-    boxes_.clear();
-    std::vector<std::vector<double>> near(ranks_);  // per rank: its boxes near cell c
+    auto& H = halo_;
+    H.offsets.assign(cells_ + 1, 0);
+    H.targets.clear();
+    H.boxes.clear();
+    H.box_cells.clear();
+    std::vector<std::vector<double>> near(ranks_);     // per rank: its boxes near cell c
+    std::vector<std::vector<int>> near_cells(ranks_);  // and their domain cells
     for (int c = 0; c < cells_; ++c) {
-      target_offsets_[c + 1] = target_offsets_[c];
+      H.offsets[c + 1] = H.offsets[c];
       if (owner_host_[c] != me) continue;
       int cc[Dim];
       int rest = c;
       for (int d = 0; d < Dim; ++d) cc[d] = rest % grid_.n, rest /= grid_.n;
       for (auto& b : near) b.clear();
+      for (auto& b : near_cells) b.clear();
       int o[Dim];
       for (int d = 0; d < Dim; ++d) o[d] = -reach[d];
       for (;;) {
@@ -139,6 +194,7 @@ class DomainMap {
           auto& b = near[owner_host_[idx]];
           b.insert(b.end(), lo, lo + Dim);
           b.insert(b.end(), hi, hi + Dim);
+          near_cells[owner_host_[idx]].push_back(idx);
         }
         int d = 0;
         while (d < Dim && ++o[d] > reach[d]) o[d] = -reach[d], ++d;
@@ -146,38 +202,74 @@ class DomainMap {
       }
       for (int r = 0; r < ranks_; ++r) {
         if (near[r].empty()) continue;
-        const int first = static_cast<int>(boxes_.size() / (2 * Dim));
-        boxes_.insert(boxes_.end(), near[r].begin(), near[r].end());
-        targets_.push_back({r, first, static_cast<int>(boxes_.size() / (2 * Dim))});
+        const int first = static_cast<int>(H.box_cells.size());
+        H.boxes.insert(H.boxes.end(), near[r].begin(), near[r].end());
+        H.box_cells.insert(H.box_cells.end(), near_cells[r].begin(), near_cells[r].end());
+        H.targets.push_back({r, first, static_cast<int>(H.box_cells.size())});
       }
-      target_offsets_[c + 1] = static_cast<int>(targets_.size());
+      H.offsets[c + 1] = static_cast<int>(H.targets.size());
     }
   }
 
-  // A rank that may take some particles of a domain cell as ghosts, and its
-  // nearby cells' boxes (boxes first..last).
-  struct HaloTarget {
-    int rank, first, last;
-  };
-  // targets of cell c: halo_targets()[halo_target_offsets()[c] .. [c + 1]), ranks ascending
-  const std::vector<int>& halo_target_offsets() const { return target_offsets_; }
-  const std::vector<HaloTarget>& halo_targets() const { return targets_; }
-  // A point is within the halo of target t when it lies within w of one of its
-  // boxes along every axis: the rank's particles search at most w per axis
-  // (their support and the one cell a window may reach past it), so every
-  // particle of every window they sweep is there, as on one rank.
-  bool within_halo(const HaloTarget& t, const double (&x)[Dim]) const {
-    for (int b = t.first; b < t.last; ++b) {
-      const double* lo = &boxes_[2 * Dim * b];
-      const double* hi = lo + Dim;
-      bool near = true;
-      for (int d = 0; d < Dim && near; ++d) near = x[d] >= lo[d] - halo_width_ && x[d] <= hi[d] + halo_width_;
-      if (near) return true;
+  // The halo lists of the last set_halo_width.
+  const HaloLists<Dim>& halo() const { return halo_; }
+
+  // Flags in `region` (cells() entries) every domain cell within r of x along
+  // every axis (periodic images wrapped; beyond a wall the edge cell, where
+  // cell() puts such a point).
+  void mark_near(std::vector<char>& region, const double (&x)[Dim], double r) const {
+    int lo[Dim], count[Dim];
+    for (int d = 0; d < Dim; ++d) {
+      const double inv = grid_.inv_width[d];
+      int a = static_cast<int>(std::floor((x[d] - r - grid_.lo[d]) * inv));
+      int b = static_cast<int>(std::floor((x[d] + r - grid_.lo[d]) * inv));
+      if (box_.periodic[d]) {
+        if (b - a + 1 >= grid_.n) a = 0, b = grid_.n - 1;
+      } else {
+        a = std::min(grid_.n - 1, std::max(0, a)), b = std::min(grid_.n - 1, std::max(0, b));
+      }
+      lo[d] = a, count[d] = b - a + 1;
     }
-    return false;
+    for_each_block_cell(lo, count, [&](int idx) { region[idx] = 1; });
+  }
+  // The region and every cell within w of one of its cells along every axis
+  // (the cells whose particles' neighbours lie within w of the region).
+  std::vector<char> dilated(const std::vector<char>& region, double w) const {
+    int lo[Dim], count[Dim], reach[Dim];
+    for (int d = 0; d < Dim; ++d)
+      reach[d] = std::min(grid_.n, static_cast<int>(std::floor(w * grid_.inv_width[d])) + 1);
+    std::vector<char> out(region);
+    for (int c = 0; c < cells_; ++c) {
+      if (!region[c]) continue;
+      for (int d = 0, rest = c; d < Dim; ++d, rest /= grid_.n) {
+        int a = rest % grid_.n - reach[d], b = rest % grid_.n + reach[d];
+        if (box_.periodic[d]) {
+          if (b - a + 1 >= grid_.n) a = 0, b = grid_.n - 1;
+        } else {
+          a = std::max(0, a), b = std::min(grid_.n - 1, b);
+        }
+        lo[d] = a, count[d] = b - a + 1;
+      }
+      for_each_block_cell(lo, count, [&](int idx) { out[idx] = 1; });
+    }
+    return out;
   }
 
  private:
+  // f(cell) for the block of count[d] cells from lo[d] per axis (wrapped on periodic axes).
+  template <class F>
+  void for_each_block_cell(const int (&lo)[Dim], const int (&count)[Dim], const F& f) const {
+    int o[Dim] = {};
+    for (;;) {
+      int idx = 0;
+      for (int d = Dim - 1; d >= 0; --d) idx = idx * grid_.n + ((lo[d] + o[d]) % grid_.n + grid_.n) % grid_.n;
+      f(idx);
+      int d = 0;
+      while (d < Dim && ++o[d] >= count[d]) o[d] = 0, ++d;
+      if (d == Dim) return;
+    }
+  }
+
   std::uint64_t key(int c) const {
     int cc[Dim];
     for (int d = 0; d < Dim; ++d) cc[d] = c % grid_.n, c /= grid_.n;
@@ -190,11 +282,9 @@ class DomainMap {
   Box<Dim> box_{};
   int ranks_ = 1, cells_ = 1;
   DomainGrid<Dim> grid_{};
-  std::vector<int> morton_, owner_host_, target_offsets_;
-  std::vector<HaloTarget> targets_;
-  std::vector<double> boxes_;  // per box: lo[Dim], hi[Dim]
+  std::vector<int> morton_, owner_host_;
+  HaloLists<Dim> halo_;
   IndexView<Space> owner_;
-  double halo_width_ = -1.0;
   int halo_rank_ = -1, halo_reach_[Dim] = {};
   bool halo_valid_ = false;  // the target lists hold halo_rank_'s cells within halo_reach_
 };

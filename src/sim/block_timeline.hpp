@@ -166,6 +166,18 @@ class BlockTimeline {
     return (now_ / T + 1) * T;
   }
 
+  // due(i): particle i's step ends at tick `next` (a device functor).
+  struct DueAt {
+    ScalarView<Space> bin;
+    Tick next;
+    KOKKOS_INLINE_FUNCTION bool operator()(int i) const {
+      return next % bin_ticks(static_cast<int>(bin(i))) == 0;
+    }
+  };
+  DueAt due_at(const ParticleSet<Dim, Space>& ps, Tick next) const {
+    return {ps.scalar(Scalar::TimeBin), next};
+  }
+
   // The particles that end a step at tick `next`: the due ones and, with the
   // limiter, their neighbours woken from steps > 4x longer. Particles must be in
   // cell order. Several ranks: `own` flags this rank's particles (ghosts wake
@@ -189,10 +201,11 @@ class BlockTimeline {
     Kokkos::parallel_for(
         "ksph::bins::reset", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) { wake(i) = -1; });
     int due = 0;
+    const DueAt is_due = due_at(ps, next);
     Kokkos::parallel_scan(
         "ksph::bins::due", Kokkos::RangePolicy<Space>(0, n),
         KOKKOS_LAMBDA(int i, int& sum, bool final) {
-          if (next % bin_ticks(static_cast<int>(bin(i))) != 0) return;
+          if (!is_due(i)) return;
           if (final) list(sum) = i;
           ++sum;
         },

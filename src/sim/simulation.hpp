@@ -10,7 +10,9 @@
 // force evaluation adds ghosts within the halo and refreshes them between its
 // phases, and the ghosts go again before the kick is closed. Under individual
 // steps the block, the next tick and whether the limiter runs are global; a
-// rank's ghosts wake its particles as their neighbours would on one rank.
+// rank's ghosts wake its particles as their neighbours would on one rank, and
+// a substep gathers only the ghosts around the domain cells within a due
+// particle's support (where a particle may be active: Distribution::active_region).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -220,13 +222,22 @@ class Simulation {
       dist_->migrate(ps_);
     }
     using Own = typename BlockTimeline<Dim, Space>::Ownership;
+    // ghosts only around the cells where a particle may be active
+    ActiveRegion region;
+    {
+      auto scope = times_.time(Phase::Exchange);
+      using Support = typename ForceRecipe<Dim, K, Space, Shapes>::SupportRadius;
+      region = dist_->active_region(ps_, timeline_.due_at(ps_, next),
+                                    Support{ps_.scalar(Scalar::SmoothingLength)});
+      region.rings = opt_.gradient == Gradient::IAD ? 1 : 0;  // C_j of inactive neighbours
+    }
     const ActiveSet<Space> active = evaluate_distributed(
         [&](bool first) {
           auto scope = times_.time(Phase::Integrate);
           const Own own{dist_->owned_flags(), dist_->owned_count(), &dist_->comm(), first};
           return timeline_.select_active(ps_, forces_.cells(), K::radius, next, opt_.step_limiter, own);
         },
-        [&] { return timeline_.step_taken(ps_, next); });
+        [&] { return timeline_.step_taken(ps_, next); }, &region);
     {
       auto scope = times_.time(Phase::Integrate);
       kick(ps_, forces_.a_new(), forces_.rate_new(), active, timeline_.step_taken(ps_, next));
@@ -366,8 +377,10 @@ class Simulation {
   // widened and the evaluation repeated from the same state. select(first):
   // the active particles (after the bin); elapsed(): their time since their
   // last evaluation (made after the ghosts arrived: the Views may have grown).
+  // region: the ghosts of an individual-step substep (Distribution::add_ghosts).
   template <class Select, class MakeElapsed>
-  ActiveSet<Space> evaluate_distributed(const Select& select, const MakeElapsed& elapsed) {
+  ActiveSet<Space> evaluate_distributed(const Select& select, const MakeElapsed& elapsed,
+                                        const ActiveRegion* region = nullptr) {
     const Comm& comm = dist_->comm();
     double sum_log = 0.0, hmax = 0.0;
     detail::log_sum_and_max(ps_.scalar(Scalar::SmoothingLength), static_cast<int>(ps_.size()), sum_log, hmax);
@@ -379,7 +392,7 @@ class Simulation {
     for (bool first = true;; first = false) {
       {
         auto scope = times_.time(Phase::Exchange);
-        dist_->add_ghosts(ps_, width);
+        dist_->add_ghosts(ps_, width, region);
       }
       forces_.bin(ps_, box_, times_, &grid);
       dist_->locate(forces_.cells().permutation());

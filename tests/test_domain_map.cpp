@@ -1,0 +1,142 @@
+// The domain map's active region (src/parallel/domain_map.hpp): the cells
+// marked around a point and the cells a region's halo widens to, against brute
+// force over every cell, on periodic and walled axes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "parallel/domain_map.hpp"
+
+using namespace ksph;
+
+namespace {
+
+Box<2> unit_box(bool periodic_x, bool periodic_y) {
+  Box<2> b;
+  b.lo = {0.0, 0.0};
+  b.extent = {1.0, 1.0};
+  b.periodic = {periodic_x, periodic_y};
+  b.wall = {!periodic_x, !periodic_y};
+  return b;
+}
+
+// Per axis, the distance from x to the cell interval [c w, (c + 1) w) (the
+// nearest periodic image on a periodic axis; beyond a wall the edge cell holds
+// every point, as DomainGrid::cell puts them there).
+double gap(double x, int c, double w, int n, bool periodic) {
+  double best = HUGE_VAL;
+  for (int image = -1; image <= 1; ++image) {
+    if (!periodic && image != 0) continue;
+    double lo = c * w + image * n * w, hi = lo + w;
+    if (!periodic && c == 0) lo = -HUGE_VAL;
+    if (!periodic && c == n - 1) hi = HUGE_VAL;
+    best = std::min(best, x < lo ? lo - x : (x >= hi ? x - hi : 0.0));
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST(DomainMap, MarksExactlyTheCellsWithinReachOfAPoint) {
+  for (bool periodic : {true, false}) {
+    const DomainMap<2, Kokkos::DefaultHostExecutionSpace> map(unit_box(periodic, true), 2);
+    const int n = map.grid().n;
+    const double w = 1.0 / n;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> pos(-0.05, 1.05), reach(0.0, 0.3);
+    int marked_total = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      double x[2] = {pos(rng), std::fmod(pos(rng) + 1.0, 1.0)};  // y periodic: inside the box
+      const double r = reach(rng);
+      std::vector<char> region(map.cells(), 0);
+      map.mark_near(region, x, r);
+      for (int c = 0; c < map.cells(); ++c) {
+        const bool near = gap(x[0], c % n, w, n, periodic) <= r && gap(x[1], c / n, w, n, true) <= r;
+        ASSERT_EQ(static_cast<bool>(region[c]), near) << "cell " << c << " point (" << x[0] << ", " << x[1]
+                                                      << ") reach " << r << " periodic " << periodic;
+        marked_total += near;
+      }
+    }
+    EXPECT_GT(marked_total, 0);
+    EXPECT_LT(marked_total, 200 * map.cells());
+  }
+}
+
+TEST(DomainMap, ARegionWidensToEveryCellWithinTheWidth) {
+  for (bool periodic : {true, false}) {
+    const DomainMap<2, Kokkos::DefaultHostExecutionSpace> map(unit_box(periodic, periodic), 2);
+    const int n = map.grid().n;
+    const double w = 1.0 / n;
+    std::mt19937_64 rng(11);
+    std::uniform_int_distribution<int> cell(0, map.cells() - 1);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<char> region(map.cells(), 0);
+      for (int k = 0; k < 3; ++k) region[cell(rng)] = 1;
+      const double width = 0.02 + 0.2 * unit(rng);
+      const auto wide = map.dilated(region, width);
+      int count = 0;
+      for (int c = 0; c < map.cells(); ++c) {
+        count += wide[c];
+        if (region[c]) EXPECT_TRUE(wide[c]);
+        // a point of any cell within `width` of a region cell along both axes lies in a widened cell
+        for (int q = 0; q < map.cells(); ++q) {
+          if (!region[q]) continue;
+          const double cx = (c % n + 0.5) * w, cy = (c / n + 0.5) * w;
+          const bool near = gap(cx, q % n, w, n, periodic) <= width + 0.5 * w &&
+                            gap(cy, q / n, w, n, periodic) <= width + 0.5 * w;
+          if (near) EXPECT_TRUE(wide[c]) << "cell " << c << " near region cell " << q;
+        }
+      }
+      EXPECT_LT(count, map.cells()) << "a few cells and a narrow width widen to part of the box";
+    }
+  }
+}
+
+TEST(DomainMap, OnlyTheRegionsCellsTakeGhosts) {
+  DomainMap<2, Kokkos::DefaultHostExecutionSpace> map(unit_box(true, true), 2);
+  map.cut(std::vector<double>(map.cells(), 1.0));
+  const double width = 0.1;
+  map.set_halo_width(width, 0);
+  const auto& whole = map.halo();
+  const std::vector<char> all(map.cells(), 1), none(map.cells(), 0);
+  const auto as_all = whole.narrowed(all), as_none = whole.narrowed(none);
+  EXPECT_EQ(as_all.box_cells, whole.box_cells);
+  EXPECT_TRUE(as_none.targets.empty());
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const DomainGrid<2> g = map.grid();
+  int sent = 0, checked = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    double x[2] = {unit(rng), unit(rng)};
+    const int c = g.cell(x);
+    // x goes to a rank exactly when one of that rank's cells lies within `width` of it
+    std::vector<char> near_x(map.cells(), 0);
+    map.mark_near(near_x, x, width);
+    for (int r = 1; r < 2; ++r) {
+      bool rank_near = false;
+      for (int q = 0; q < map.cells(); ++q) rank_near = rank_near || (near_x[q] && map.owners()[q] == r);
+      auto goes = [&](const HaloLists<2>& h) {
+        for (int k = h.offsets[c]; k < h.offsets[c + 1]; ++k)
+          if (h.targets[k].rank == r && h.within(h.targets[k], x)) return true;
+        return false;
+      };
+      if (map.owners()[c] != 0) continue;
+      ++checked;
+      EXPECT_EQ(goes(whole), rank_near);
+      EXPECT_EQ(goes(whole.narrowed(near_x)), rank_near) << "the region of the cells near x keeps it";
+      EXPECT_EQ(goes(as_all), rank_near);
+      EXPECT_FALSE(goes(as_none));
+      // a region without the cells near x: x goes nowhere
+      std::vector<char> rest(map.cells(), 1);
+      for (int q = 0; q < map.cells(); ++q)
+        if (near_x[q]) rest[q] = 0;
+      EXPECT_FALSE(goes(whole.narrowed(rest)));
+      sent += rank_near;
+    }
+  }
+  EXPECT_GT(sent, 0);
+  EXPECT_GT(checked, sent);
+}
