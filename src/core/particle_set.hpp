@@ -30,6 +30,13 @@ void permute(const View& a, const IndexView<Space>& perm, double* scratch, int n
   Kokkos::parallel_for(
       "ksph::reorder::copy_back", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int k) { a(k) = tmp(k); });
 }
+// a[dst[k]] = a[src[k]] for k < count (no src is also a dst, so the order does not matter)
+template <class Space, class View, class Dst, class Src>
+void move_rows(const View& a, const Dst& dst, const Src& src, int count) {
+  Kokkos::parallel_for(
+      "ksph::move_rows", Kokkos::RangePolicy<Space>(0, count),
+      KOKKOS_LAMBDA(int k) { a(dst(k)) = a(src(k)); });
+}
 }  // namespace detail
 
 template <int Dim, class Space = Kokkos::DefaultExecutionSpace>
@@ -85,6 +92,23 @@ class ParticleSet {
       if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
         for (int d = 0; d < Dim; ++d) permute(Kokkos::subview(vectors_[f], Kokkos::ALL, d), perm);
     permute(ids_, perm);
+  }
+
+  // Row dst(k) of every attribute takes row src(k), k < count (no src may also
+  // be a dst): fills the holes left by particles that go, O(moved) instead of a
+  // whole reorder (the next cell list sorts the particles by id anyway).
+  template <class Dst, class Src>
+  void move_rows(const Dst& dst, const Src& src, int count) {
+    if (count <= 0) return;
+    for (int f = 0; f < kScalarCount; ++f)
+      if (fields_.has(static_cast<Scalar>(f))) detail::move_rows<Space>(scalars_[f], dst, src, count);
+    for (int d = 0; d < Dim; ++d)
+      detail::move_rows<Space>(Kokkos::subview(position_, Kokkos::ALL, d), dst, src, count);
+    for (int f = 0; f < kVectorCount; ++f)
+      if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
+        for (int d = 0; d < Dim; ++d)
+          detail::move_rows<Space>(Kokkos::subview(vectors_[f], Kokkos::ALL, d), dst, src, count);
+    detail::move_rows<Space>(ids_, dst, src, count);
   }
 
   // Room before the Views must grow (resize() beyond it reallocates).

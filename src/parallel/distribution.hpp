@@ -12,12 +12,13 @@
 //   locate       after the cell list reordered the particles: where the
 //                owned particles, the sent ones and the ghosts now sit
 //   refresh      the ghosts take their owners' new values of some fields
-//   drop_ghosts  back to the owned particles, in their cell order
+//   drop_ghosts  back to the owned particles
 //
 // Messages are rows of doubles (parallel/comm.hpp); rows keep the
 // sender's slot order, so what arrives never depends on timing.
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "neighbors/pair_contract.hpp"
@@ -357,10 +358,21 @@ class Distribution {
         });
   }
 
-  // Back to the owned particles, keeping their order.
+  // Back to the owned particles: the owned ones beyond the first n_own slots
+  // move into the ghosts' slots below it (the next cell list sorts them by id,
+  // so their order changes no result; a whole reorder cost a copy of every attribute).
   void drop_ghosts(Particles& ps) {
     if (!has_ghosts_) return;
-    if (located_) ps.reorder(owned_slots_);  // owned slots ascending, then the ghosts'
+    if (located_) {
+      // owned_slots_: the owned slots ascending, then the ghosts' ascending; the m owned
+      // slots >= n_own are the last of the first list, the m ghost slots < n_own the first of the second
+      int owned_below = 0;
+      Kokkos::deep_copy(owned_below, Kokkos::subview(owned_before_, n_own_));
+      const int m = n_own_ - owned_below;
+      using Range = std::pair<int, int>;
+      ps.move_rows(Kokkos::subview(owned_slots_, Range(n_own_, n_own_ + m)),
+                   Kokkos::subview(owned_slots_, Range(n_own_ - m, n_own_)), m);
+    }
     ps.resize(n_own_);
     n_ghost_ = 0;
     has_ghosts_ = located_ = false;
@@ -458,16 +470,21 @@ class Distribution {
     }
   }
 
-  // Keeps particles keep[0..] (ascending) as 0..k-1.
+  // Keeps particles keep[0..] (ascending) as 0..k-1: the kept ones beyond k
+  // fill the slots of those that go below k (their order changes no result, as in drop_ghosts).
   void compact(Particles& ps, const std::vector<int>& keep) {
-    const int n = static_cast<int>(ps.size());
-    std::vector<char> kept(n, 0);
-    std::vector<int> order(keep);
-    for (int i : keep) kept[i] = 1;
-    for (int i = 0; i < n; ++i)
-      if (!kept[i]) order.push_back(i);
-    if (static_cast<int>(keep.size()) < n) ps.reorder(detail::to_device<Space>(order, "ksph::dist::compact"));
-    ps.resize(keep.size());
+    const int k = static_cast<int>(keep.size());
+    std::vector<int> holes, movers;
+    for (int i = 0, j = 0; i < k; ++i) {  // keep ascending: i is kept when it is the next entry
+      while (j < k && keep[j] < i) ++j;
+      if (j == k || keep[j] != i) holes.push_back(i);
+    }
+    for (int j = k - 1; j >= 0 && keep[j] >= k; --j) movers.push_back(keep[j]);
+    std::reverse(movers.begin(), movers.end());
+    if (!holes.empty())
+      ps.move_rows(detail::to_device<Space>(holes, "ksph::dist::holes"),
+                   detail::to_device<Space>(movers, "ksph::dist::movers"), static_cast<int>(holes.size()));
+    ps.resize(k);
   }
 
   const Comm& comm_;
