@@ -318,32 +318,16 @@ class Distribution {
   // slot s -> the owned particles in slots 0..s-1 (n + 1 entries, after locate()).
   const IndexView<Space>& owned_before() const { return owned_before_; }
 
-  // The ghosts take their owners' values of these per-particle Views (1D,
-  // after locate()), all in one message.
-  template <class... Views>
-  void refresh(const Views&... views) {
-    refresh_columns(
-        static_cast<int>(sizeof...(Views)),
-        [&](const RecordBuffer<Space>& out, int sent) {
-          int col = 0;
-          (detail::pack_column<Space>(views, send_slots_, sent, out, col++), ...);
-        },
-        [&](const RecordBuffer<Space>& in) {
-          int col = 0;
-          (detail::unpack_column<Space>(views, ghost_slots_, 0, n_ghost_, in, col++), ...);
-        });
-  }
-  // The same for a list of contiguous 1D Views of one type chosen at run time,
-  // up to kFusedColumns per kernel (whole rows of the message at once).
-  template <class View>
-  void refresh(const std::vector<View>& views) {
-    static_assert(View::rank == 1, "one value per particle");
-    if (views.empty()) return;
-    using T = typename View::non_const_value_type;
-    const int cols = static_cast<int>(views.size());
+  // The ghosts take their owners' values of these columns (each a particle's
+  // value at its slot, contiguous, after locate()), all in one message, up to
+  // kFusedColumns per kernel (whole rows of the message at once).
+  template <class T>
+  void refresh(const std::vector<T*>& columns) {
+    if (columns.empty()) return;
+    const int cols = static_cast<int>(columns.size());
     auto group = [&](int c0) {
       detail::ColumnPointers<T> c{};
-      for (; c.n < detail::kFusedColumns && c0 + c.n < cols; ++c.n) c.p[c.n] = views[c0 + c.n].data();
+      for (; c.n < detail::kFusedColumns && c0 + c.n < cols; ++c.n) c.p[c.n] = columns[c0 + c.n];
       return c;
     };
     refresh_columns(
@@ -356,6 +340,14 @@ class Distribution {
           for (int c0 = 0; c0 < cols; c0 += detail::kFusedColumns)
             detail::unpack_columns<Space>(group(c0), ghost_slots_, n_ghost_, in, c0);
         });
+  }
+  // The same for 1D Views of one type chosen at run time.
+  template <class View>
+  void refresh(const std::vector<View>& views) {
+    static_assert(View::rank == 1, "one value per particle");
+    std::vector<typename View::value_type*> columns;
+    for (const auto& v : views) columns.push_back(v.data());
+    refresh(columns);
   }
 
   // Back to the owned particles: the owned ones beyond the first n_own slots

@@ -39,9 +39,7 @@ struct GhostSync {
                     Scalar::NeighborCount});
     return true;
   }
-  void iad_done(const ParticleSet<Dim, Space>&, const IadMatrices<Dim, Space>& m) const {
-    refresh_iad(m, std::make_index_sequence<Dim * Dim>{});
-  }
+  void iad_done(const ParticleSet<Dim, Space>&, const IadMatrices<Dim, Space>& m) const { refresh_iad(m); }
   void switch_done(const ParticleSet<Dim, Space>& ps) const {
     refresh_if(ps, {Scalar::ViscosityAlpha, Scalar::AlphaRate});
   }
@@ -60,9 +58,12 @@ struct GhostSync {
       if (ps.has(f)) views.push_back(ps.scalar(f));
     dist->refresh(views);
   }
-  template <std::size_t... K>
-  void refresh_iad(const IadMatrices<Dim, Space>& m, std::index_sequence<K...>) const {
-    dist->refresh(Kokkos::subview(m.C, Kokkos::ALL, static_cast<int>(K))..., m.ok);
+  // C's Dim x Dim columns (LayoutLeft: each contiguous) and ok, in one message
+  void refresh_iad(const IadMatrices<Dim, Space>& m) const {
+    std::vector<Real*> columns;
+    for (int k = 0; k < Dim * Dim; ++k) columns.push_back(m.C.data() + k * m.C.stride(1));
+    columns.push_back(m.ok.data());
+    dist->refresh(columns);
   }
 };
 

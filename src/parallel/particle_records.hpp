@@ -25,24 +25,6 @@ KOKKOS_INLINE_FUNCTION ParticleId bits_id(double d) {
   memcpy(&v, &d, sizeof v);
   return v;
 }
-// buf(k, col) = a(idx(k)) for k < count
-template <class Space, class View>
-void pack_column(const View& a, const IndexView<Space>& idx, int count, const RecordBuffer<Space>& buf,
-                 int col) {
-  Kokkos::parallel_for(
-      "ksph::records::pack", Kokkos::RangePolicy<Space>(0, count),
-      KOKKOS_LAMBDA(int k) { buf(k, col) = static_cast<double>(a(idx(k))); });
-}
-// a(at(k)) = buf(k, col) for k < count (at: the slots, or none for first + k)
-template <class Space, class View>
-void unpack_column(const View& a, const IndexView<Space>& at, int first, int count,
-                   const RecordBuffer<Space>& buf, int col) {
-  using T = typename View::non_const_value_type;
-  const bool listed = at.extent(0) > 0;
-  Kokkos::parallel_for(
-      "ksph::records::unpack", Kokkos::RangePolicy<Space>(0, count),
-      KOKKOS_LAMBDA(int k) { a(listed ? at(k) : first + k) = static_cast<T>(buf(k, col)); });
-}
 // Several contiguous columns in one kernel (a refresh's fields side by side).
 inline constexpr int kFusedColumns = 8;
 template <class T>
