@@ -72,7 +72,8 @@ struct HaloLists {
         const int first = static_cast<int>(out.box_cells.size());
         for (int b = targets[k].first; b < targets[k].last; ++b) {
           if (!region[box_cells[b]]) continue;
-          out.boxes.insert(out.boxes.end(), &boxes[2 * Dim * b], &boxes[2 * Dim * (b + 1)]);
+          const auto box = boxes.begin() + 2 * Dim * b;
+          out.boxes.insert(out.boxes.end(), box, box + 2 * Dim);
           out.box_cells.push_back(box_cells[b]);
         }
         const int last = static_cast<int>(out.box_cells.size());
