@@ -219,51 +219,50 @@ class DomainMap {
   // every axis (periodic images wrapped; beyond a wall the edge cell, where
   // cell() puts such a point).
   void mark_near(std::vector<char>& region, const double (&x)[Dim], double r) const {
-    int lo[Dim], count[Dim];
+    int a[Dim], b[Dim];
     for (int d = 0; d < Dim; ++d) {
-      const double inv = grid_.inv_width[d];
-      int a = static_cast<int>(std::floor((x[d] - r - grid_.lo[d]) * inv));
-      int b = static_cast<int>(std::floor((x[d] + r - grid_.lo[d]) * inv));
-      if (box_.periodic[d]) {
-        if (b - a + 1 >= grid_.n) a = 0, b = grid_.n - 1;
-      } else {
-        a = std::min(grid_.n - 1, std::max(0, a)), b = std::min(grid_.n - 1, std::max(0, b));
-      }
-      lo[d] = a, count[d] = b - a + 1;
+      a[d] = static_cast<int>(std::floor((x[d] - r - grid_.lo[d]) * grid_.inv_width[d]));
+      b[d] = static_cast<int>(std::floor((x[d] + r - grid_.lo[d]) * grid_.inv_width[d]));
     }
-    for_each_block_cell(lo, count, [&](int idx) { region[idx] = 1; });
+    for_each_cell_in(a, b, [&](int idx) { region[idx] = 1; });
   }
   // The region and every cell within w of one of its cells along every axis
   // (the cells whose particles' neighbours lie within w of the region).
   std::vector<char> dilated(const std::vector<char>& region, double w) const {
-    int lo[Dim], count[Dim], reach[Dim];
+    int reach[Dim];
     for (int d = 0; d < Dim; ++d)
       reach[d] = std::min(grid_.n, static_cast<int>(std::floor(w * grid_.inv_width[d])) + 1);
     std::vector<char> out(region);
     for (int c = 0; c < cells_; ++c) {
       if (!region[c]) continue;
-      for (int d = 0, rest = c; d < Dim; ++d, rest /= grid_.n) {
-        int a = rest % grid_.n - reach[d], b = rest % grid_.n + reach[d];
-        if (box_.periodic[d]) {
-          if (b - a + 1 >= grid_.n) a = 0, b = grid_.n - 1;
-        } else {
-          a = std::max(0, a), b = std::min(grid_.n - 1, b);
-        }
-        lo[d] = a, count[d] = b - a + 1;
-      }
-      for_each_block_cell(lo, count, [&](int idx) { out[idx] = 1; });
+      int a[Dim], b[Dim];
+      for (int d = 0, rest = c; d < Dim; ++d, rest /= grid_.n)
+        a[d] = rest % grid_.n - reach[d], b[d] = rest % grid_.n + reach[d];
+      for_each_cell_in(a, b, [&](int idx) { out[idx] = 1; });
     }
     return out;
   }
 
  private:
-  // f(cell) for the block of count[d] cells from lo[d] per axis (wrapped on periodic axes).
+  // f(cell) for the cells a[d]..b[d] along each axis: wrapped on a periodic axis
+  // (each cell once where the range spans it), clamped to the edge cells beyond a wall.
   template <class F>
-  void for_each_block_cell(const int (&lo)[Dim], const int (&count)[Dim], const F& f) const {
+  void for_each_cell_in(const int (&a)[Dim], const int (&b)[Dim], const F& f) const {
+    const int n = grid_.n;
+    int lo[Dim], count[Dim];
+    for (int d = 0; d < Dim; ++d) {
+      int first = a[d], last = b[d];
+      if (box_.periodic[d]) {
+        if (last - first + 1 >= n) first = 0, last = n - 1;
+      } else {
+        first = std::min(n - 1, std::max(0, first)), last = std::min(n - 1, std::max(0, last));
+      }
+      lo[d] = first, count[d] = last - first + 1;
+    }
     int o[Dim] = {};
     for (;;) {
       int idx = 0;
-      for (int d = Dim - 1; d >= 0; --d) idx = idx * grid_.n + ((lo[d] + o[d]) % grid_.n + grid_.n) % grid_.n;
+      for (int d = Dim - 1; d >= 0; --d) idx = idx * n + ((lo[d] + o[d]) % n + n) % n;
       f(idx);
       int d = 0;
       while (d < Dim && ++o[d] >= count[d]) o[d] = 0, ++d;
