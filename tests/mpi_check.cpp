@@ -99,9 +99,8 @@ int run(const InitialConditions<Dim>& ic, const PhysicsOptions& o, int steps, co
   write_state(sim, out, steps);
   if (const auto* d = sim.distribution()) {
     std::printf(
-        "rank %d: %d owned, %ld migrated, %ld ghost rows (%ld halo boxes left out by active regions), %ld "
-        "halo "
-        "retries, %ld re-cuts, work imbalance %.3f\n",
+        "rank %d: %d owned, %ld migrated, %ld ghost rows (%ld halo boxes left out by active regions), "
+        "%ld halo retries, %ld re-cuts, work imbalance %.3f\n",
         Comm::world().rank(), d->owned_count(), d->migrated(), d->ghost_rows(), d->halo_boxes_left_out(),
         sim.halo_retries(), d->recuts(), d->imbalance());
     // under individual steps a substep gathers the ghosts around the cells where particles may be

@@ -115,27 +115,25 @@ TEST(DomainMap, OnlyTheRegionsCellsTakeGhosts) {
     // x goes to a rank exactly when one of that rank's cells lies within `width` of it
     std::vector<char> near_x(map.cells(), 0);
     map.mark_near(near_x, x, width);
-    for (int r = 1; r < 2; ++r) {
-      bool rank_near = false;
-      for (int q = 0; q < map.cells(); ++q) rank_near = rank_near || (near_x[q] && map.owners()[q] == r);
-      auto goes = [&](const HaloLists<2>& h) {
-        for (int k = h.offsets[c]; k < h.offsets[c + 1]; ++k)
-          if (h.targets[k].rank == r && h.within(h.targets[k], x)) return true;
-        return false;
-      };
-      if (map.owners()[c] != 0) continue;
-      ++checked;
-      EXPECT_EQ(goes(whole), rank_near);
-      EXPECT_EQ(goes(whole.narrowed(near_x)), rank_near) << "the region of the cells near x keeps it";
-      EXPECT_EQ(goes(as_all), rank_near);
-      EXPECT_FALSE(goes(as_none));
-      // a region without the cells near x: x goes nowhere
-      std::vector<char> rest(map.cells(), 1);
-      for (int q = 0; q < map.cells(); ++q)
-        if (near_x[q]) rest[q] = 0;
-      EXPECT_FALSE(goes(whole.narrowed(rest)));
-      sent += rank_near;
-    }
+    if (map.owners()[c] != 0) continue;  // rank 0's particles, which may go to rank 1
+    bool rank_near = false;
+    for (int q = 0; q < map.cells(); ++q) rank_near = rank_near || (near_x[q] && map.owners()[q] == 1);
+    auto goes = [&](const HaloLists<2>& h) {
+      for (int k = h.offsets[c]; k < h.offsets[c + 1]; ++k)
+        if (h.targets[k].rank == 1 && h.within(h.targets[k], x)) return true;
+      return false;
+    };
+    ++checked;
+    EXPECT_EQ(goes(whole), rank_near);
+    EXPECT_EQ(goes(whole.narrowed(near_x)), rank_near) << "the region of the cells near x keeps it";
+    EXPECT_EQ(goes(as_all), rank_near);
+    EXPECT_FALSE(goes(as_none));
+    // a region without the cells near x: x goes nowhere
+    std::vector<char> rest(map.cells(), 1);
+    for (int q = 0; q < map.cells(); ++q)
+      if (near_x[q]) rest[q] = 0;
+    EXPECT_FALSE(goes(whole.narrowed(rest)));
+    sent += rank_near;
   }
   EXPECT_GT(sent, 0);
   EXPECT_GT(checked, sent);
