@@ -76,9 +76,12 @@ PROBLEMS = {
                      res=[16, 24, 32, 48], quick=[16, 24],
                      error=lambda s, d: s["errors"]["L1_rho_binned"],
                      label="L1 of rho against Sedov-Taylor (64 radial bins to 1.25 R), t = 0.1",
-                     methods={"default (cubic, eta 1.1272, SPHENIX conductivity switch)": [],
+                     methods={"default (cubic, eta 1.1272, SPHENIX conductivity switch, CFL 0.4, limiter ratio 2)": [],
+                              "last default (CFL 0.3, limiter ratio 4)":
+                              ["physics.cfl=0.3", "physics.time_step_limiter_ratio=4"],
                               "old default (Wendland C4, eta 1.5, constant conductivity)":
-                              ["physics.kernel=wendland_c4", "physics.eta=1.5", "physics.conductivity.switch=none"],
+                              ["physics.kernel=wendland_c4", "physics.eta=1.5", "physics.conductivity.switch=none",
+                               "physics.cfl=0.3", "physics.time_step_limiter_ratio=4"],
                               "global steps": ["physics.time_steps=global"],
                               "no conductivity": ["physics.conductivity.enabled=false"],
                               "Cullen-Dehnen viscosity switch": ["physics.viscosity.switch=cullen_dehnen"]}),

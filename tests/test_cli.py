@@ -43,6 +43,8 @@ def test_bad_input_is_one_clear_line_and_no_output(tmp):
         "typo": (src.replace("gamma = 1.4", "gama = 1.4"), "did you mean 'physics.gamma'"),
         "type": (src.replace("n_left = 400", 'n_left = "many"'), "expected an integer"),
         "gamma": (src.replace("gamma = 1.4", "gamma = 0.9"), "expected a number > 1"),
+        "ratio": (src.replace("gamma = 1.4", 'gamma = 1.4\ntime_steps = "individual"\ntime_step_limiter_ratio = 3'),
+                  "expected 2, 4 or 8"),
         "truncated": (src[: src.index("right")] + "right = { rho = 0.1", "TOML syntax error"),
         "junk": (None, "not a text file"),
     }

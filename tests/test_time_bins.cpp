@@ -78,7 +78,8 @@ TYPED_TEST_SUITE(ActiveSetOfBins, AllConfigs, ConfigName);
 // Random particles in a periodic box, random h and bins; at a tick where some
 // bins end a step, the active set must be exactly the due particles and every
 // particle within the support of a due particle whose bin exceeds its own by
-// more than two; with the limiter off, the due ones only.
+// more than the limiter's gap (1, 2, 3: step ratios 2, 4, 8); with the limiter
+// off, the due ones only.
 TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
   constexpr int D = TypeParam::dim;
   using S = typename TypeParam::space;
@@ -111,39 +112,49 @@ TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
   ps.reorder(cells.permutation());
   cells.mark_reordered();
 
-  // brute force, by id (make_particles: id 1000 + 7 i)
-  std::set<ParticleId> due, woken;
+  // brute force, by id (make_particles: id 1000 + 7 i): the neighbours woken
+  // when a due particle's neighbour may lie `gap` bins above it
+  std::set<ParticleId> due;
   for (int i = 0; i < n; ++i)
     if (next % bin_ticks(bin[i]) == 0) due.insert(1000 + 7 * i);
-  for (int j = 0; j < n; ++j) {
-    if (next % bin_ticks(bin[j]) == 0) continue;
-    int wake = -1;
-    for (int i = 0; i < n; ++i) {
-      if (next % bin_ticks(bin[i]) != 0) continue;
-      double r2 = 0;
-      for (int d = 0; d < D; ++d) {
-        double dx = pts[i][d] - pts[j][d];
-        dx -= std::round(dx);
-        r2 += dx * dx;
+  auto woken_by = [&](int gap) {
+    std::set<ParticleId> woken;
+    for (int j = 0; j < n; ++j) {
+      if (next % bin_ticks(bin[j]) == 0) continue;
+      int wake = -1;
+      for (int i = 0; i < n; ++i) {
+        if (next % bin_ticks(bin[i]) != 0) continue;
+        double r2 = 0;
+        for (int d = 0; d < D; ++d) {
+          double dx = pts[i][d] - pts[j][d];
+          dx -= std::round(dx);
+          r2 += dx * dx;
+        }
+        if (r2 < R * R * h[i] * h[i]) wake = std::max(wake, bin[i] - gap);
       }
-      if (r2 < R * R * h[i] * h[i]) wake = std::max(wake, bin[i] - 2);
+      if (wake > bin[j]) woken.insert(1000 + 7 * j);
     }
-    if (wake > bin[j]) woken.insert(1000 + 7 * j);
-  }
+    return woken;
+  };
   ASSERT_GT(due.size(), 0u);
-  ASSERT_GT(woken.size(), 0u) << "the case wakes someone";
-
-  for (bool limiter : {true, false}) {
+  // gap 0: no limiter; 1, 2, 3: step ratios 2, 4 (the default), 8
+  std::size_t woken_before = 0;
+  for (int gap : {3, 2, 1, 0}) {
+    const std::set<ParticleId> woken = gap > 0 ? woken_by(gap) : std::set<ParticleId>{};
+    if (gap > 0) {
+      EXPECT_GT(woken.size(), woken_before) << "a smaller ratio wakes more (gap " << gap << ")";
+      woken_before = woken.size();
+    }
     BlockTimeline<D, S> tl;
-    const ActiveSet<S> a = tl.select_active(ps, cells, R, next, limiter);
+    const ActiveSet<S> a = tl.select_active(ps, cells, R, next, gap);
     const auto hl = active_slots(a);
     auto ids = to_host(ps.ids());
     std::set<ParticleId> got;
     for (int k = 0; k < a.count; ++k) got.insert(ids(hl(k)));
     std::set<ParticleId> want = due;
-    if (limiter) want.insert(woken.begin(), woken.end());
-    EXPECT_EQ(got, want) << (limiter ? "with" : "without") << " the limiter";
-    EXPECT_EQ(tl.counts().woken, limiter ? static_cast<long>(woken.size()) : 0L);
+    want.insert(woken.begin(), woken.end());
+    EXPECT_EQ(got, want) << "limiter gap " << gap;
+    EXPECT_EQ(tl.counts().woken, static_cast<long>(woken.size())) << "limiter gap " << gap;
   }
 }
 

@@ -363,13 +363,15 @@ def kelvin_helmholtz_grows(tmp):
 @case(quick=True)
 def sedov_3d_profile(tmp):
     r = Run(tmp, "sedov32", "sedov_blast_3d.toml", ["initial.n=32", "time.snapshots=1"])
-    bad = r.soundness(1.5e-3)  # measured 1.28e-3 (the blast method, individual steps; WC4 had 9.2e-4)
+    # measured 6.0e-4 (the blast method: individual steps, neighbours within 2x; within 4x at CFL 0.3
+    # it was 1.28e-3, Wendland C4 had 9.2e-4)
+    bad = r.soundness(1.5e-3)
     e = r.errors.get("L1_rho_binned", float("nan"))
     rs, ex, h, off = shock_radius_within_h(r)
     bad += off
     if not e <= 0.20:
         bad.append(f"binned L1 rho {e:.3f} > 0.20")
-    return verdict(bad, f"32^3 binned L1 rho {e:.3f} (measured 0.167), R {rs:.4f} vs {ex:.4f}",
+    return verdict(bad, f"32^3 binned L1 rho {e:.3f} (measured 0.165), R {rs:.4f} vs {ex:.4f}",
                    "L1 <= 0.20, |R - R_exact| <= h, dE <= 1.5e-3")
 
 
@@ -411,11 +413,11 @@ def cfl_sweep(tmp):
         lines.append(f"{cfl:.1f}  {es:.2e} {ds:.1e}  {er:.2e}  {dr:.1e}  "
                      f"{'ok' if ok_sod and ok_sed else 'inaccurate/unstable'}")
     print("\n".join("    " + ln for ln in lines))
-    for name, default in (("sod", 0.6), ("sedov", 0.3)):  # the defaults in 1D and in 2D/3D
+    for name, default in (("sod", 0.6), ("sedov", 0.4)):  # the defaults of Sod 1D and of 3D blasts
         if limit[name] is not None and limit[name] <= default:
             bad.append(f"{name} is inaccurate at cfl {limit[name]} <= its default {default}")
     return verdict(bad, f"Sod accurate below cfl {limit['sod'] or '>0.9'}, "
-                        f"Sedov below {limit['sedov'] or '>0.9'}", "accurate at the defaults (1D 0.6, 3D 0.3)")
+                        f"Sedov below {limit['sedov'] or '>0.9'}", "accurate at the defaults (1D 0.6, 3D blasts 0.4)")
 
 
 def run_table(picked):

@@ -89,6 +89,7 @@ JsonObject run_summary(const Scene& scene, const RunRequest& req, Sim& s, const 
   ts.add("update_speedup", updates > 0 ? static_cast<double>(n * steps) / updates : 1.0);
   if (s.individual_steps()) {
     ts.add("limiter", scene.physics.step_limiter);
+    if (scene.physics.step_limiter) ts.add("limiter_ratio", scene.physics.step_ratio);
     ts.add("woken_updates", c.woken);
     ts.add("blocks", c.blocks);
     std::vector<long> per_bin;
@@ -462,8 +463,11 @@ int run_dimension(SceneDoc& doc, Scene& scene, const SceneKind& kind, const RunR
         doc.file().c_str(), scene.name.c_str(), scene.kind.c_str(), Dim, start.size(), bytes, scene.t_end,
         scene.output_times.size() + 1, out.c_str(),
         scene.physics.individual_steps_active()
-            ? (scene.physics.step_limiter ? "individual (power-of-two bins, limiter on)"
-                                          : "individual (power-of-two bins, limiter OFF)")
+            ? (scene.physics.step_limiter
+                   ? "individual (power-of-two bins, limiter on, neighbours' steps within " +
+                         std::to_string(scene.physics.step_ratio) + "x)"
+                   : std::string("individual (power-of-two bins, limiter OFF)"))
+                  .c_str()
             : "global",
         terms.c_str(), why.empty() ? "" : ("  method: " + why + "\n").c_str());
     return 0;

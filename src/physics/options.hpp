@@ -50,9 +50,20 @@ struct PhysicsOptions {
   double accel_factor = 0.25;  // dt <= f sqrt(h / |a|)
   double fixed_dt = 0.0;       // > 0: the seed's fixed step
   // Individual (power-of-two block) steps instead of one global step; the
-  // limiter wakes a particle whose neighbour's step is > 4x shorter.
+  // limiter wakes a particle whose neighbour's step is more than step_ratio
+  // (2, 4 or 8) times shorter. A pair's two halves are kicked over steps up to
+  // that ratio apart, which is where individual steps lose energy: Sedov 3D
+  // 32^3 drifts 1.3e-3 at 4, 2.5e-4 at 2 (for 1.5x the particle updates).
   bool individual_steps = false;
   bool step_limiter = true;
+  int step_ratio = 4;
+  // The bins a neighbour may lie above a due particle's (0: no limiter).
+  int limiter_gap() const {
+    if (!step_limiter) return 0;
+    int gap = 0;
+    while ((2 << gap) <= step_ratio) ++gap;
+    return gap;
+  }
 
   // Individual steps need a step of their own per particle (not the seed's fixed
   // dt) and adaptive h (an inactive particle's h and rho are predicted together).
@@ -89,6 +100,8 @@ struct PhysicsOptions {
     if (!(cfl > 0.0 && cfl <= 1.0)) fail("cfl must be in (0, 1]");
     if (!(accel_factor > 0.0)) fail("accel_factor must be > 0");
     if (fixed_dt < 0.0) fail("fixed dt must be >= 0");
+    if (step_ratio != 2 && step_ratio != 4 && step_ratio != 8)
+      fail("the step limiter's ratio must be 2, 4 or 8");
     if (alpha_u < 0.0) fail("alpha_u must be >= 0");
     if (alpha_u_min < 0.0 || alpha_u_min > alpha_u || beta_u < 0.0)
       fail("need 0 <= alpha_u_min <= alpha_u and beta_u >= 0");

@@ -78,6 +78,13 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_de
   o.individual_steps = doc.get_choice("physics.time_steps", individual_by_default ? "individual" : "global",
                                       {"individual", "global"}) == "individual";
   if (o.individual_steps) o.step_limiter = doc.get_bool("physics.time_step_limiter", def.step_limiter);
+  if (o.individual_steps && o.step_limiter) {
+    const long ratio = doc.get_int("physics.time_step_limiter_ratio", def.step_ratio);
+    if (ratio != 2 && ratio != 4 && ratio != 8)
+      doc.fail_value("physics.time_step_limiter_ratio", "2, 4 or 8 (a power of two)",
+                     static_cast<double>(ratio));
+    o.step_ratio = static_cast<int>(ratio);
+  }
   o.gradient = doc.get_choice("physics.gradient", def.gradient == Gradient::IAD ? "iad" : "kernel",
                               {"kernel", "iad"}) == "iad"
                    ? Gradient::IAD

@@ -11,12 +11,13 @@
 // Each substep: the next tick is the end of the shortest step; every particle
 // is drifted (predicted) to it; the particles whose step ends there are due;
 // the limiter (Saitoh & Makino 2009) wakes every neighbour of a due particle
-// whose step is more than 4x (two bins) longer: its step is cut short and it
+// whose step is more than 2^gap times longer (gap 2 by default, 4x; the
+// scene's step ratio, PhysicsOptions::step_ratio): its step is cut short and it
 // joins the substep's active set, so it gets density, forces and its closing
 // kick with the length it actually took (Durier & Dalla Vecchia 2012: the kick
 // of a woken particle matches its truncated step, so energy stays conserved).
 // The active particles then pick new bins: their own criteria, at most twice
-// their last step, at least the neighbours' bin - 2, and only a bin whose
+// their last step, at least the neighbours' bin - gap, and only a bin whose
 // steps may start at this tick.
 //
 // The state is two attributes, TimeBin and TimeStep (the last completed step),
@@ -179,7 +180,8 @@ class BlockTimeline {
   }
 
   // The particles that end a step at tick `next`: the due ones and, with the
-  // limiter, their neighbours woken from steps > 4x longer. Particles must be in
+  // limiter (gap > 0), their neighbours woken from steps more than 2^gap times
+  // longer (gap 0: no limiter). Particles must be in
   // cell order. Several ranks: `own` flags this rank's particles (ghosts wake
   // them but are not active themselves); whether the limiter runs is decided
   // over every rank; a repeated selection (own.count_it false) is not counted.
@@ -190,7 +192,7 @@ class BlockTimeline {
     bool count_it = true;
   };
   const ActiveSet<Space>& select_active(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells,
-                                        double kernel_radius, Tick next, bool limiter,
+                                        double kernel_radius, Tick next, int gap,
                                         const Ownership& own = Ownership{}) {
     const IndexView<Space> owned = own.flag;
     const int n = static_cast<int>(ps.size());
@@ -217,8 +219,8 @@ class BlockTimeline {
           KOKKOS_LAMBDA(int k, int& c) { c += owned(list(k)); }, due_here);
     }
     // the limiter runs unless every particle (of every rank) is due
-    const bool wakes = limiter && (own.comm ? own.comm->any(due_here < own.count) : due < n);
-    if (wakes) wake_neighbours(ps, cells, kernel_radius, due);
+    const bool wakes = gap > 0 && (own.comm ? own.comm->any(due_here < own.count) : due < n);
+    if (wakes) wake_neighbours(ps, cells, kernel_radius, due, gap);
     if (wakes || owned.extent(0)) {
       Kokkos::parallel_scan(
           "ksph::bins::active", Kokkos::RangePolicy<Space>(0, n),
@@ -242,12 +244,12 @@ class BlockTimeline {
   }
 
   // Every neighbour j of a due particle i (r < R h_i: i's own support, so no
-  // reach map is needed) must take a bin >= bin_i - 2: wake(j) holds the
+  // reach map is needed) must take a bin >= bin_i - gap: wake(j) holds the
   // largest such bound (an integer max, so the result does not depend on the
   // order of the atomics). A j that reaches i only with its own larger support
   // is woken a substep later, when the front is within i's support.
   void wake_neighbours(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells,
-                       double kernel_radius, int due) {
+                       double kernel_radius, int due, int gap) {
     const CellGrid<Dim> g = cells.grid();
     const auto offsets = cells.offsets();
     const auto x = ps.position();
@@ -257,7 +259,7 @@ class BlockTimeline {
     const auto list = list_;
     const double R = kernel_radius;
     // the smallest bin of each chunk of kChunk slots: a window whose chunks all
-    // hold bins >= bin_i - 2 has no one to wake (most windows, away from a front)
+    // hold bins >= bin_i - gap has no one to wake (most windows, away from a front)
     const auto chunk_min = chunk_min_;
     const int n = static_cast<int>(ps.size());
     Kokkos::parallel_for(
@@ -271,7 +273,7 @@ class BlockTimeline {
     Kokkos::parallel_for(
         "ksph::bins::wake", Kokkos::RangePolicy<Space>(0, due), KOKKOS_LAMBDA(int k) {
           const int i = list(k);
-          const int level = static_cast<int>(bin(i)) - 2;
+          const int level = static_cast<int>(bin(i)) - gap;
           if (level <= 0) return;
           double xi[Dim];
           for (int d = 0; d < Dim; ++d) xi[d] = x(i, d);

@@ -235,7 +235,7 @@ class Simulation {
         [&](bool first) {
           auto scope = times_.time(Phase::Integrate);
           const Own own{dist_->owned_flags(), dist_->owned_count(), &dist_->comm(), first};
-          return timeline_.select_active(ps_, forces_.cells(), K::radius, next, opt_.step_limiter, own);
+          return timeline_.select_active(ps_, forces_.cells(), K::radius, next, opt_.limiter_gap(), own);
         },
         [&] { return timeline_.step_taken(ps_, next); }, &region);
     {
@@ -251,7 +251,7 @@ class Simulation {
     const ActiveSet<Space>* active;
     {
       auto scope = times_.time(Phase::Integrate);
-      active = &timeline_.select_active(ps_, forces_.cells(), K::radius, next, opt_.step_limiter);
+      active = &timeline_.select_active(ps_, forces_.cells(), K::radius, next, opt_.limiter_gap());
     }
     forces_.evaluate(ps_, box_, opt_, times_, *active, timeline_.step_taken(ps_, next));
     {
