@@ -45,6 +45,8 @@ def test_bad_input_is_one_clear_line_and_no_output(tmp):
         "gamma": (src.replace("gamma = 1.4", "gamma = 0.9"), "expected a number > 1"),
         "ratio": (src.replace("gamma = 1.4", 'gamma = 1.4\ntime_steps = "individual"\ntime_step_limiter_ratio = 3'),
                   "expected 2, 4 or 8"),
+        "ratio_on_global_steps": (src.replace("gamma = 1.4", 'gamma = 1.4\ntime_step_limiter_ratio = 2'),
+                                  "'physics.time_step_limiter_ratio': applies only with physics.time_steps"),
         "truncated": (src[: src.index("right")] + "right = { rho = 0.1", "TOML syntax error"),
         "junk": (None, "not a text file"),
     }

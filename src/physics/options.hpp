@@ -57,6 +57,7 @@ struct PhysicsOptions {
   bool individual_steps = false;
   bool step_limiter = true;
   int step_ratio = 4;
+  static bool step_ratio_allowed(long r) { return r == 2 || r == 4 || r == 8; }
   // The bins a neighbour may lie above a due particle's (0: no limiter).
   int limiter_gap() const {
     if (!step_limiter) return 0;
@@ -100,8 +101,7 @@ struct PhysicsOptions {
     if (!(cfl > 0.0 && cfl <= 1.0)) fail("cfl must be in (0, 1]");
     if (!(accel_factor > 0.0)) fail("accel_factor must be > 0");
     if (fixed_dt < 0.0) fail("fixed dt must be >= 0");
-    if (step_ratio != 2 && step_ratio != 4 && step_ratio != 8)
-      fail("the step limiter's ratio must be 2, 4 or 8");
+    if (!step_ratio_allowed(step_ratio)) fail("the step limiter's ratio must be 2, 4 or 8");
     if (alpha_u < 0.0) fail("alpha_u must be >= 0");
     if (alpha_u_min < 0.0 || alpha_u_min > alpha_u || beta_u < 0.0)
       fail("need 0 <= alpha_u_min <= alpha_u and beta_u >= 0");

@@ -77,10 +77,18 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_de
   o.fixed_dt = doc.get_double_in("physics.dt", def.fixed_dt, 0.0, 1e300, true);
   o.individual_steps = doc.get_choice("physics.time_steps", individual_by_default ? "individual" : "global",
                                       {"individual", "global"}) == "individual";
+  // the limiter's keys do nothing on global steps (or, the ratio, without the
+  // limiter): say so rather than "unknown key"
+  const char* limiter_keys[] = {"physics.time_step_limiter", "physics.time_step_limiter_ratio"};
+  for (const char* key : limiter_keys)
+    if (!o.individual_steps && doc.has(key))
+      doc.fail_key(key, "applies only with physics.time_steps = \"individual\"");
   if (o.individual_steps) o.step_limiter = doc.get_bool("physics.time_step_limiter", def.step_limiter);
+  if (o.individual_steps && !o.step_limiter && doc.has(limiter_keys[1]))
+    doc.fail_key(limiter_keys[1], "applies only with physics.time_step_limiter = true");
   if (o.individual_steps && o.step_limiter) {
     const long ratio = doc.get_int("physics.time_step_limiter_ratio", def.step_ratio);
-    if (ratio != 2 && ratio != 4 && ratio != 8)
+    if (!PhysicsOptions::step_ratio_allowed(ratio))
       doc.fail_value("physics.time_step_limiter_ratio", "2, 4 or 8 (a power of two)",
                      static_cast<double>(ratio));
     o.step_ratio = static_cast<int>(ratio);

@@ -250,6 +250,10 @@ void SceneDoc::fail_value(const std::string& key, const std::string& expected, d
   throw SceneError(msg.str());
 }
 
+void SceneDoc::fail_key(const std::string& key, const std::string& why) const {
+  throw SceneError(impl_->where(key, impl_->node(key)) + "key '" + key + "': " + why);
+}
+
 std::string SceneDoc::where(const std::string& key) const { return impl_->where(key, impl_->node(key)); }
 
 }  // namespace ksph

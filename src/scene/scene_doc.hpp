@@ -50,6 +50,8 @@ class SceneDoc {
   void check_all_used() const;
 
   [[noreturn]] void fail_value(const std::string& key, const std::string& expected, double got) const;
+  // "file:line: key 'k': why", for a key given where it has no effect.
+  [[noreturn]] void fail_key(const std::string& key, const std::string& why) const;
   // "file:line: " for a key ("file: (--set) " when --set gave it).
   std::string where(const std::string& key) const;
 
