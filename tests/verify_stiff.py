@@ -17,6 +17,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 
 import h5py
 import numpy as np
@@ -429,10 +430,11 @@ def run_table(picked):
     results = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, f in picked:
+            start = time.monotonic()
             ok, measured, bound, why = f(tmp)
             results.append((name, ok, measured, bound, why))
             print(f"{'PASS' if ok else 'FAIL'}  {name:38s} {measured}   [bound: {bound}]" +
-                  (f"   <- {why}" if why else ""), flush=True)
+                  (f"   <- {why}" if why else "") + f"   ({time.monotonic() - start:.0f} s)", flush=True)
     print(f"\n{sum(r[1] for r in results)} of {len(results)} cases pass")
     if CSV:
         with open(CSV, "w") as out:
