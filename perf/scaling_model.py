@@ -44,8 +44,8 @@ def domain_bits(ranks, dim=3):
     return bits
 
 
-def morton_owners(bits, ranks):
-    """owner[c] for the cells c = x + n (y + n z), cut at equal counts along the Morton curve."""
+def morton_rank(bits):
+    """k[z, y, x]: each domain cell's place on ksph's Morton curve (bit order z, y, x)."""
     n = 1 << bits
     c = np.arange(n ** 3, dtype=np.int64)
     xyz = [c % n, (c // n) % n, c // (n * n)]
@@ -56,7 +56,19 @@ def morton_owners(bits, ranks):
     order = np.argsort(key, kind="stable")
     k = np.empty_like(order)
     k[order] = np.arange(len(order))
-    return ((2 * k + 1) * ranks // (2 * len(order))).astype(np.int64).reshape(n, n, n)  # [z, y, x]
+    return k.reshape(n, n, n)
+
+
+def morton_owners(bits, ranks, weights=None):
+    """owner[z, y, x], the Morton curve cut at equal counts, or at equal weight as
+    DomainMap::cut does (a cell goes to the rank whose share holds its middle)."""
+    k = morton_rank(bits)
+    if weights is None:
+        return ((2 * k + 1) * ranks // (2 * k.size)).astype(np.int64)
+    w = weights.ravel()[np.argsort(k.ravel())]  # in curve order
+    mid = np.cumsum(w) - 0.5 * w
+    owner_along = np.clip((mid * ranks / w.sum()).astype(np.int64), 0, ranks - 1)
+    return owner_along[k]
 
 
 def axis_parts(wc):
@@ -79,6 +91,20 @@ def dilate(a, axis, lo, hi):
     return out
 
 
+def within_halo(mine, parts):
+    """The fraction of each cell [z, y, x] within the halo width of the cells in
+    `mine` (0 on those cells themselves): what a rank holding them receives."""
+    covered = np.zeros(mine.shape)
+    for lx, x0, x1 in parts:
+        ax = dilate(mine, 2, x0, x1)
+        for ly, y0, y1 in parts:
+            ay = dilate(ax, 1, y0, y1)
+            for lz, z0, z1 in parts:
+                covered += lx * ly * lz * dilate(ay, 0, z0, z1)
+    covered[mine] = 0.0
+    return covered
+
+
 def halo(N, ranks, w, sample=8):
     """Per rank (an even sample of `sample` ranks beyond that many): owned particles,
     ghosts received and the ranks they come from, for a uniform density under
@@ -95,15 +121,7 @@ def halo(N, ranks, w, sample=8):
     qs = range(ranks) if ranks <= sample else np.unique(np.linspace(0, ranks - 1, sample).astype(int))
     ghosts, neighbours = [], []
     for q in qs:
-        mine = own == q
-        covered = np.zeros(own.shape)  # the fraction of each cell within W of rank q's cells
-        for lx, x0, x1 in parts:  # own is [z, y, x]
-            ax = dilate(mine, 2, x0, x1)
-            for ly, y0, y1 in parts:
-                ay = dilate(ax, 1, y0, y1)
-                for lz, z0, z1 in parts:
-                    covered += lx * ly * lz * dilate(ay, 0, z0, z1)
-        covered[mine] = 0.0
+        covered = within_halo(own == q, parts)
         ghosts.append(covered.sum() * per_cell)
         neighbours.append(len(np.unique(own[covered > 0])))
     return owned[:len(ghosts)], np.array(ghosts), np.array(neighbours)
