@@ -138,6 +138,23 @@ def step_time(N, ranks, a):
     return compute, exchange, g / owned[k], int(neighbours[k])
 
 
+def save_efficiency_figure(path, title, ylabel, draw):
+    """Efficiency against ranks, as both models plot it; draw(ax) puts the curves on."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    draw(ax)
+    ax.set_xlabel("MPI ranks (one core each)")
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(0, 1.05)
+    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print(f"\nwrote {path}")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     e = BOX32["evaluations"]
@@ -198,24 +215,15 @@ def main():
             curves.setdefault(label, []).append((R, eff, hidden))
             print(f"| {label} | {R} | {N / R:.3g} | {gpo:.2f} | {nb} | {eff:.2f} | {hidden:.2f} |")
     if a.png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        for (label, pts), colour in zip(curves.items(), ("C0", "C1", "C2")):
-            R, eff, teff = zip(*pts)
-            ax.semilogx(R, eff, "o-", color=colour, label=label)
-            ax.semilogx(R, teff, "s--", color=colour, label=f"{label}, exchange hidden")
-        ax.axhline(0.6, color="grey", lw=0.8, ls=":")
-        ax.text(1.2, 0.62, "SWIFT: > 60 % strong, 512-fold cores (Schaller+ 2016)", fontsize=7, color="grey")
-        ax.set_xlabel("MPI ranks (one core each)")
-        ax.set_ylabel("parallel efficiency (model)")
-        ax.set_ylim(0, 1.05)
-        ax.legend(fontsize=7)
-        ax.set_title("ksph scaling model: uniform 3D box", fontsize=9)
-        fig.tight_layout()
-        fig.savefig(a.png, dpi=120)
-        print(f"\nwrote {a.png}")
+        def draw(ax):
+            for (label, pts), colour in zip(curves.items(), ("C0", "C1", "C2")):
+                R, eff, teff = zip(*pts)
+                ax.semilogx(R, eff, "o-", color=colour, label=label)
+                ax.semilogx(R, teff, "s--", color=colour, label=f"{label}, exchange hidden")
+            ax.axhline(0.6, color="grey", lw=0.8, ls=":")
+            ax.text(1.2, 0.62, "SWIFT: > 60 % strong, 512-fold cores (Schaller+ 2016)", fontsize=7, color="grey")
+
+        save_efficiency_figure(a.png, "ksph scaling model: uniform 3D box", "parallel efficiency (model)", draw)
     return 0
 
 

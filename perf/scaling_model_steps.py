@@ -38,7 +38,7 @@ typical one: parallel/ghost_sync.hpp); the last column gives each receiving
 domain cell its own width (the largest support in or reaching into it),
 which ksph does not do yet.
 
-The check: the two-rank run's wall time, bytes and messages against the
+The check: the two-rank run's wall time and bytes against the
 model's for the same run.
 """
 import argparse
@@ -51,7 +51,8 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from scaling_model import axis_parts, dilate, domain_bits, morton_owners, within_halo  # noqa: E402
+from scaling_model import (axis_parts, dilate, domain_bits, morton_owners, save_efficiency_figure,  # noqa: E402
+                           within_halo)
 
 WORK_SHARE = 0.09  # src/parallel/work_model.hpp: kSubstepShare
 
@@ -166,9 +167,8 @@ def block_cost(blast, N, R, b_update, force_share, woken, args, per_cell=False):
         classes, parts_of = [np.ones((n, n, n), bool)], [axis_parts(W / blast.L * n)]
     sub_a = WORK_SHARE * b_update
     t1 = t_r = compute_only = balance = 0.0
-    ghost_bytes = messages = updates = 0.0
+    ghost_bytes = updates = 0.0
     log2R = math.log2(R) if R > 1 else 0.0
-    cells = (1 << bits) ** 3
     for j in range(kmax + 1):  # substeps whose shallowest due bin is j: 1 of them for j = 0, else 2^(j-1)
         mult = 1 if j == 0 else 2 ** (j - 1)
         active = counts[j:].sum(axis=0) * (1.0 + woken)
@@ -205,16 +205,14 @@ def block_cost(blast, N, R, b_update, force_share, woken, args, per_cell=False):
             B = g * args.bytes_per_ghost
             t = (work[r] + ghost_cost * g + args.pack * B + args.exchanges * nb * args.latency + B / args.bandwidth)
             if t > step:
-                step, step_bytes, step_nb, step_compute = t, B, nb, work[r] + ghost_cost * g
-        step += args.collectives * log2R * args.latency + 2 * cells * 8 / args.bandwidth
+                step, step_bytes, step_compute = t, B, work[r] + ghost_cost * g
+        step += args.collectives * log2R * args.latency + 2 * n ** 3 * 8 / args.bandwidth
         t_r += mult * step
         compute_only += mult * step_compute
         balance += mult * work.max()
         ghost_bytes += mult * step_bytes
-        messages += mult * args.exchanges * step_nb
-    substeps = 2 ** kmax
-    return dict(t1=t1, tR=t_r, compute=compute_only, balance=balance, substeps=substeps, updates=updates, bytes=ghost_bytes,
-                messages=messages, owned=owned, ghosts_bytes_per_substep=ghost_bytes / substeps)
+    return dict(t1=t1, tR=t_r, compute=compute_only, balance=balance, substeps=2 ** kmax, updates=updates,
+                bytes=ghost_bytes)
 
 
 def run_folder(path):
@@ -250,29 +248,26 @@ def main():
           f"the force pass {force_share:.2f} of it")
 
     def over_run(N, R, per_cell=False):
-        """the model over the run's simulated time: each snapshot's blocks stand for
-        the interval before it. Seconds on one rank, on R, R's compute only; the
-        substeps and updates it counts."""
-        out = np.zeros(7)
-        for k, bl in enumerate(blasts):
-            c = block_cost(bl, N, R, b_update, force_share, woken, a, per_cell)
-            blocks = ts["blocks"] / len(blasts)  # spread evenly over the intervals
-            out += blocks * np.array([c["t1"], c["tR"], c["compute"], c["substeps"], c["updates"], c["bytes"], c["balance"]])
-        return out
+        """block_cost's sums over the run: each snapshot's blocks stand for the
+        interval before it."""
+        costs = [block_cost(bl, N, R, b_update, force_share, woken, a, per_cell) for bl in blasts]
+        return {key: blocks * sum(c[key] for c in costs) for key in costs[0]}
 
-    T1, _, _, subs, ups = over_run(N1, 1)[:5]
-    print(f"model on one rank: {subs:.0f} substeps, {ups:.0f} updates, {T1:.2f} s "
+    blocks = ts["blocks"] / len(blasts)  # the run's blocks, spread evenly over the intervals
+    one = over_run(N1, 1)
+    print(f"model on one rank: {one['substeps']:.0f} substeps, {one['updates']:.0f} updates, {one['t1']:.2f} s "
           f"(the snapshots' bins stand for their intervals; the predictions below are ratios to it)")
     if a.two_ranks:
         s2, _ = run_folder(a.two_ranks)
-        T1m, T2m, C2m, subs2, _, bytes2 = over_run(N1, 2)[:6]
+        two = over_run(N1, 2)
+        T1m, T2m, C2m = two["t1"], two["tR"], two["compute"]
         pr = s2["per_rank"]
         wall2 = s2["wall_seconds"] - s2["phases"]["output_seconds"]
         print(f"two ranks: measured {wall2:.2f} s (compute {max(pr['step_seconds_outside_exchange']):.2f}, "
               f"exchange {max(pr['exchange_seconds']):.2f}; 2 ranks / 1 rank {wall2 / wall1:.2f}); "
               f"modelled {T2m / T1m * wall1:.2f} s (compute {C2m / T1m * wall1:.2f}; {T2m / T1m:.2f}); "
               f"measured / modelled {wall2 / (T2m / T1m * wall1):.2f}")
-        print(f"  per substep: modelled bytes {bytes2 / subs2:.0f}; measured bytes sent "
+        print(f"  per substep: modelled bytes {two['bytes'] / two['substeps']:.0f}; measured bytes sent "
               f"{np.mean(pr['bytes_sent']) / s2['steps']:.0f}, "
               f"messages {np.mean(pr['messages_sent']) / s2['steps']:.1f}, ghosts per owned "
               f"{np.mean(pr['ghosts_per_owned']):.2f}")
@@ -284,32 +279,23 @@ def main():
         for R in (2, 8, 64, 512, 4096):
             if N / R < 2000:
                 continue
-            o = over_run(N, R)
-            T1, TR, C, B = o[0], o[1], o[2], o[6]
-            T1c, TRc = over_run(N, R, per_cell=True)[:2]
-            eff, comp, bal, cell = T1 / (R * TR), T1 / (R * C), T1 / (R * B), T1c / (R * TRc)
+            o, c = over_run(N, R), over_run(N, R, per_cell=True)
+            eff, comp, bal = (o["t1"] / (R * o[key]) for key in ("tR", "compute", "balance"))
+            cell = c["t1"] / (R * c["tR"])
             curves.setdefault(N, []).append((R, eff, comp, bal, cell))
             print(f"| {round(N ** (1 / 3))}^3 | {R} | {N / R:.3g} | {eff:.2f} | {comp:.2f} | {bal:.2f} | {cell:.2f} |",
                   flush=True)
     if a.png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        for (N, pts), colour in zip(curves.items(), ("C0", "C1")):
-            R, eff, comp, bal, cell = zip(*pts)
-            side = round(N ** (1 / 3))
-            ax.semilogx(R, eff, "o-", color=colour, label=f"Sedov {side}^3, individual steps")
-            ax.semilogx(R, bal, "s:", color=colour, label=f"Sedov {side}^3, owned work only (the cut's balance)")
-            ax.semilogx(R, cell, "^--", color=colour, label=f"Sedov {side}^3, halo width per domain cell")
-        ax.set_xlabel("MPI ranks (one core each)")
-        ax.set_ylabel("strong-scaling efficiency (model)")
-        ax.set_ylim(0, 1.05)
-        ax.legend(fontsize=7)
-        ax.set_title(f"ksph individual steps on a blast: latency {a.latency:.0e} s, {a.bandwidth:.0e} B/s", fontsize=9)
-        fig.tight_layout()
-        fig.savefig(a.png, dpi=120)
-        print(f"\nwrote {a.png}")
+        def draw(ax):
+            for (N, pts), colour in zip(curves.items(), ("C0", "C1")):
+                R, eff, comp, bal, cell = zip(*pts)
+                side = round(N ** (1 / 3))
+                ax.semilogx(R, eff, "o-", color=colour, label=f"Sedov {side}^3, individual steps")
+                ax.semilogx(R, bal, "s:", color=colour, label=f"Sedov {side}^3, owned work only (the cut's balance)")
+                ax.semilogx(R, cell, "^--", color=colour, label=f"Sedov {side}^3, halo width per domain cell")
+
+        save_efficiency_figure(a.png, f"ksph individual steps on a blast: latency {a.latency:.0e} s, "
+                               f"{a.bandwidth:.0e} B/s", "strong-scaling efficiency (model)", draw)
     return 0
 
 
