@@ -12,6 +12,7 @@
 #include "scene/uniform_box.hpp"
 #include "sim/host_copy.hpp"
 #include "sim/simulation.hpp"
+#include "sim/upload.hpp"
 
 namespace ksph {
 namespace {
@@ -110,6 +111,89 @@ TEST(ForceShapes, IadAgrees2D) {
   PhysicsOptions o;
   o.gradient = Gradient::IAD;
   check_shapes<2, WendlandC4<2>>(o, true);
+}
+
+// The SPHENIX conductivity switch reads its Laplacian of u and the
+// neighbours' largest viscosity alpha from the force pass's pairs: every
+// shape's values against a brute-force sum over all pairs (periodic box, the
+// nearest image; alpha set at random per particle, which the first
+// evaluation, over no elapsed time, keeps).
+template <int Dim, class K, class Shapes, class Space = Kokkos::DefaultHostExecutionSpace>
+void check_switch_sums(const PhysicsOptions& o) {
+  const auto ic = clumpy_box<Dim>(false);
+  auto ps = upload<Dim, Space>(ic, o);
+  {
+    auto a = Kokkos::create_mirror_view(ps.scalar(Scalar::ViscosityAlpha));
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> U(o.alpha_min, o.alpha_max);
+    for (std::size_t i = 0; i < ps.size(); ++i) a(i) = static_cast<Real>(U(rng));
+    Kokkos::deep_copy(ps.scalar(Scalar::ViscosityAlpha), a);
+  }
+  Simulation<Dim, K, Space, Shapes> sim(std::move(ps), ic.box, o,
+                                        typename Simulation<Dim, K, Space, Shapes>::FromParticles{});
+  if constexpr (Shapes::force == LoopShape::HalfShell)
+    EXPECT_GE(sim.force_slabs(), 4) << "the half shell ran";
+  const auto& p = sim.particles();
+  std::vector<std::vector<double>> x;
+  for (int d = 0; d < Dim; ++d) x.push_back(host_component(p, Vector::Position, d));
+  const auto h = host_scalar(p, Scalar::SmoothingLength), m = host_scalar(p, Scalar::Mass),
+             rho = host_scalar(p, Scalar::Density), u = host_scalar(p, Scalar::InternalEnergy),
+             alpha = host_scalar(p, Scalar::ViscosityAlpha);
+  auto copy = [&](const ScalarView<Space>& v) {
+    auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    return std::vector<double>(hv.data(), hv.data() + p.size());
+  };
+  const auto lap = copy(sim.conductivity_sums().lap_u), ngb = copy(sim.conductivity_sums().alpha_ngb);
+  const std::size_t n = p.size(), stride = Dim == 3 ? 5 : 1;  // every 5th particle in 3D: enough, and fast
+  std::vector<double> lap_ref(n, 0.0), ngb_ref(alpha);
+  double scale = 0.0;
+  for (std::size_t i = 0; i < n; i += stride) {
+    const double R = K::radius * h[i];
+    for (std::size_t j = 0; j < n; ++j) {
+      double r2 = 0.0;
+      for (int d = 0; d < Dim; ++d) {
+        double dx = x[d][i] - x[d][j];
+        dx -= ic.box.extent[d] * std::round(dx / ic.box.extent[d]);  // the nearest image
+        r2 += dx * dx;
+      }
+      if (r2 >= R * R) continue;
+      const double q = std::sqrt(r2) / h[i];
+      lap_ref[i] += 2.0 * m[j] / rho[j] * (u[i] - u[j]) * K::dw_over_r(q, 1.0 / h[i]);
+      ngb_ref[i] = std::max(ngb_ref[i], alpha[j]);
+    }
+    scale = std::max(scale, std::fabs(lap_ref[i]));
+  }
+  ASSERT_GT(scale, 0.0) << "u varies: the Laplacian is not zero";
+  int raised = 0;  // particles whose neighbours' largest alpha is not their own
+  for (std::size_t i = 0; i < n; i += stride) {
+    ASSERT_NEAR(lap[i], lap_ref[i], 1e-9 * scale) << "lap u of slot " << i;
+    ASSERT_EQ(ngb[i], ngb_ref[i]) << "neighbours' largest alpha of slot " << i;
+    raised += ngb_ref[i] > alpha[i];
+  }
+  EXPECT_GT(raised, static_cast<int>(n / stride / 2));
+}
+
+PhysicsOptions sphenix_scheme() {
+  PhysicsOptions o;
+  o.kernel = KernelType::Cubic;
+  o.conductivity_switch = ConductivitySwitch::Sphenix;
+  return o;
+}
+
+TEST(ForceShapes, ConductivitySwitchSumsMatchBruteForce3D) {
+  using Device = Kokkos::DefaultExecutionSpace;
+  const PhysicsOptions o = sphenix_scheme();
+  check_switch_sums<3, CubicSpline<3>, WindowForceShapes>(o);
+  check_switch_sums<3, CubicSpline<3>, DefaultShapes<Device>, Device>(o);
+  check_switch_sums<3, CubicSpline<3>, CompactForceShapes>(o);
+  check_switch_sums<3, CubicSpline<3>, TeamShapes, Device>(o);
+}
+TEST(ForceShapes, ConductivitySwitchSumsMatchBruteForce2DIad) {
+  using Device = Kokkos::DefaultExecutionSpace;
+  PhysicsOptions o = sphenix_scheme();
+  o.gradient = Gradient::IAD;
+  check_switch_sums<2, CubicSpline<2>, DefaultShapes<Device>, Device>(o);
+  check_switch_sums<2, CubicSpline<2>, WindowForceShapes>(o);
 }
 
 }  // namespace

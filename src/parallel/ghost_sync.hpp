@@ -7,7 +7,8 @@
 //   density       rho, h, Omega, div v, curl v, neighbour count
 //   IAD           C and its validity weight (2D/3D IAD runs)
 //   switch        alpha and d alpha / dt (time-dependent viscosity switches)
-//   conductivity  alpha_D (the SPHENIX conductivity switch)
+// (The SPHENIX switch's alpha_D changes after the force pass only: the ghosts
+// of the next evaluation carry it.)
 // After the density pass it also checks that no owned particle's support, at
 // any iterate of h, outgrew the halo (then the caller widens it and evaluates again).
 #include <type_traits>
@@ -42,9 +43,6 @@ struct GhostSync {
   void iad_done(const ParticleSet<Dim, Space>&, const IadMatrices<Dim, Space>& m) const { refresh_iad(m); }
   void switch_done(const ParticleSet<Dim, Space>& ps) const {
     refresh_if(ps, {Scalar::ViscosityAlpha, Scalar::AlphaRate});
-  }
-  void conductivity_done(const ParticleSet<Dim, Space>& ps) const {
-    refresh_if(ps, {Scalar::DiffusionAlpha});
   }
   bool half_shell_over_all(int, int) const { return over_all; }
   const IndexView<Space>& owned_before() const { return dist->owned_before(); }

@@ -6,11 +6,14 @@
 // the Balsara (1995) shear limiter, and artificial conductivity on u (Price
 // 2008) with each particle's coefficient (constant, or a conductivity switch's:
 // the pair takes the pressure-weighted mean, as SPHENIX does). Every pair term
-// is antisymmetric, so momentum is conserved to round-off.
+// is antisymmetric, so momentum is conserved to round-off. With the SPHENIX
+// switch the same pairs also give what the switch reads (the Laplacian of u
+// and the neighbours' largest alpha; physics/conductivity_switch.hpp), so the
+// switch needs no neighbour pass of its own.
 //
 // Two stages: prepare_forces() computes each particle's factors once (1/h,
 // P/(Omega rho^2), 1/(Omega rho), alpha times the Balsara factor, 1/Omega,
-// alpha_u P);
+// alpha_u P, m/rho);
 // ForceEval's pair() then reads them for i and j. The viscosity form, the
 // conductivity and the gradient (kernel or IAD) are template parameters
 // (physics/force_scheme.hpp picks them from the run's options).
@@ -33,8 +36,11 @@ struct ForceSettings {
 template <int Dim, class Space>
 struct ForceFactors {
   ScalarView<Space> inv_h, pre, g, alpha, inv_omega, au;  // inv_omega, au: conductivity only
+  ScalarView<Space> vol;                                  // m / rho: the conductivity switch only
 
-  void allocate(std::size_t n, bool conduction) {
+  void allocate(std::size_t n, bool conduction, bool conductivity_switch) {
+    if (conductivity_switch && vol.extent(0) < padded(n))
+      vol = ScalarView<Space>("ksph::force::vol", padded(n));
     if (inv_h.extent(0) >= padded(n)) return;
     inv_h = ScalarView<Space>("ksph::force::inv_h", padded(n));
     pre = ScalarView<Space>("ksph::force::pre", padded(n));
@@ -45,13 +51,15 @@ struct ForceFactors {
       au = ScalarView<Space>("ksph::force::au", padded(n));
     }
   }
-  std::size_t bytes_per_particle() const { return sizeof(Real) * (4 + (inv_omega.extent(0) > 0 ? 2 : 0)); }
+  std::size_t bytes_per_particle() const {
+    return sizeof(Real) * (4 + (inv_omega.extent(0) > 0 ? 2 : 0) + (vol.extent(0) > 0 ? 1 : 0));
+  }
 };
 
 template <int Dim, class Space>
 void prepare_forces(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& o,
                     ForceFactors<Dim, Space>& ff) {
-  ff.allocate(ps.size(), o.conduction_active());
+  ff.allocate(ps.size(), o.conduction_active(), o.conductivity_switch_active());
   const auto f = FluidViews<Dim, Space>::from(ps);
   const auto F = ff;
   const bool grad_h = o.smoothing == SmoothingMode::Adaptive && o.gradient == Gradient::Kernel;
@@ -76,24 +84,30 @@ void prepare_forces(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& o,
           F.inv_omega(i) = Real(1) / omega;
           F.au(i) = (cond_switch ? alpha_d(i) : alpha_u) * f.P(i);
         }
+        if (cond_switch) F.vol(i) = f.m(i) / rho;
       });
 }
 
-template <int Dim, class Space, class K, class Visc, bool Cond, bool IAD>
+// CondSwitch (with Cond): the pairs also sum the SPHENIX switch's Laplacian of
+// u and find the neighbours' largest viscosity alpha (the j within i's support).
+template <int Dim, class Space, class K, class Visc, bool Cond, bool IAD, bool CondSwitch = false>
 struct ForceEval {
+  static_assert(Cond || !CondSwitch, "the conductivity switch needs the conduction");
   static constexpr bool classic = std::is_same<Visc, ClassicViscosity>::value;
   // j values, in this order (present ones only)
   static constexpr int jM = 0, jIH = 1, jV = 2, jRho = jV + Dim, jC = jRho + 1, jPre = jC + 1, jG = jPre + 1,
                        jA = jG + 1, jH = jA + 1;
   static constexpr int jU = jH + (classic ? 1 : 0), jP = jU + 1, jIOm = jP + 1, jAu = jIOm + 1;
-  static constexpr int jMat = jU + (Cond ? 4 : 0), jOk = jMat + Dim * Dim;
+  static constexpr int jVol = jU + (Cond ? 4 : 0), jAv = jVol + 1;  // m/rho, the switch's alpha
+  static constexpr int jMat = jVol + (CondSwitch ? 2 : 0), jOk = jMat + Dim * Dim;
   static constexpr int n_j = jMat + (IAD ? Dim * Dim + 1 : 0);
-  enum Sum { Du = Dim };  // a_i (Dim), then the thermal rate's sum
-  static constexpr int n_sum = Dim + 1;
-  static constexpr int n_max = 1;          // signal velocity
+  enum Sum { Du = Dim, LapU = Dim + 1 };  // a_i (Dim), the thermal rate's sum, the Laplacian of u
+  static constexpr int n_sum = Dim + 1 + (CondSwitch ? 1 : 0);
+  enum Max { Vsig, AlphaNgb };  // signal velocity, the neighbours' largest alpha
+  static constexpr int n_max = CondSwitch ? 2 : 1;
   static constexpr bool symmetric = true;  // pair_sym(): each pair once (HalfShell)
   struct I {
-    Real m, h, inv_h, v[Dim], rho, c, pre, g, alpha, u, P, inv_omega, au, ok;
+    Real m, h, inv_h, v[Dim], rho, c, pre, g, alpha, u, P, inv_omega, au, ok, vol, av;
     Real C[IAD ? Dim * Dim : 1];
   };
 
@@ -104,6 +118,9 @@ struct ForceEval {
   ForceSettings s;
   VectorView<Dim, Space> a_out;
   ScalarView<Space> rate_out;
+  // CondSwitch: the viscosity alpha the switch caps by (the field, or the constant's
+  // factors when there is none: the cap is off then) and its outputs
+  ScalarView<Space> switch_alpha, lap_out, alpha_ngb_out;
 
   KOKKOS_INLINE_FUNCTION I load_i(int i) const {
     I iv{};
@@ -113,6 +130,7 @@ struct ForceEval {
     for (int d = 0; d < Dim; ++d) iv.v[d] = f.v(i, d);
     iv.rho = f.rho(i), iv.c = f.c(i), iv.pre = ff.pre(i), iv.g = ff.g(i), iv.alpha = ff.alpha(i);
     if constexpr (Cond) iv.u = f.u(i), iv.P = f.P(i), iv.inv_omega = ff.inv_omega(i), iv.au = ff.au(i);
+    if constexpr (CondSwitch) iv.vol = ff.vol(i), iv.av = switch_alpha(i);
     if constexpr (IAD) {
       iv.ok = iad.ok(i);
       for (int k = 0; k < Dim * Dim; ++k) iv.C[k] = iad.C(i, k);
@@ -135,6 +153,8 @@ struct ForceEval {
     if (Cond && k == jP) return f.P.data();
     if (Cond && k == jIOm) return ff.inv_omega.data();
     if (Cond && k == jAu) return ff.au.data();
+    if (CondSwitch && k == jVol) return ff.vol.data();
+    if (CondSwitch && k == jAv) return switch_alpha.data();
     if (IAD && k >= jMat && k < jOk) return iad.C.data() + (k - jMat) * iad.C.stride(1);
     return iad.ok.data();
   }
@@ -143,9 +163,10 @@ struct ForceEval {
   // themselves (finish() then rewrites them in place), so no scratch is needed.
   Real* sum_target(int k) const {
     if (k < Dim) return a_out.data() + k * a_out.stride(1);
+    if (k == LapU) return lap_out.data();
     return rate_out.extent(0) ? rate_out.data() : nullptr;
   }
-  Real* max_target(int) const { return f.vsig.data(); }
+  Real* max_target(int k) const { return k == Vsig ? f.vsig.data() : alpha_ngb_out.data(); }
 
   // grad_k W_ij for the kernel of particle k: the kernel gradient F dx / r, or
   // IAD's -W C_k dx where C_k is invertible (a mirror ghost's matrix is its
@@ -167,8 +188,8 @@ struct ForceEval {
   // the reaction is -m_i/m_j of i's momentum term, the heating uses j's factors).
   template <bool Sym>
   KOKKOS_FORCEINLINE_FUNCTION void evaluate(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim],
-                                            Real r2, int mirror, Real (&sum)[n_sum], Real (&mx)[1],
-                                            Real (&sum_j)[n_sum], Real (&mx_j)[1]) const {
+                                            Real r2, int mirror, Real (&sum)[n_sum], Real (&mx)[n_max],
+                                            Real (&sum_j)[n_sum], Real (&mx_j)[n_max]) const {
     const Real r = math::sqrt(r2);
     const Real inv_r = r2 > Real(0) ? Real(1) / r : Real(0);
     const Real ihj = jv[jIH];
@@ -227,20 +248,28 @@ struct ForceEval {
                         (Gi * iv.inv_omega + Gj * jv[jIOm]);
       du_i += cond, du_j -= cond;
     }
+    if constexpr (CondSwitch) {  // lap(u)_i = 2 sum_j m_j / rho_j (u_i - u_j) (1/r) dW(h_i)/dr
+      const Real du = iv.u - jv[jU];
+      sum[LapU] = jv[jVol] * du * Gi;
+      if constexpr (Sym) sum_j[LapU] = -iv.vol * du * Gj;
+      mx[AlphaNgb] = qi < Real(K::radius) ? jv[jAv] : Kokkos::reduction_identity<Real>::max();
+      if constexpr (Sym)
+        mx_j[AlphaNgb] = qj < Real(K::radius) ? iv.av : Kokkos::reduction_identity<Real>::max();
+    }
     sum[Du] = mj * du_i;
     if constexpr (Sym) sum_j[Du] = iv.m * du_j;
     const bool neighbour = r2 > Real(0) && (qi < Real(K::radius) || qj < Real(K::radius));
-    mx[0] = neighbour ? iv.c + cj - Real(2) * w : Kokkos::reduction_identity<Real>::max();
-    if constexpr (Sym) mx_j[0] = mx[0];
+    mx[Vsig] = neighbour ? iv.c + cj - Real(2) * w : Kokkos::reduction_identity<Real>::max();
+    if constexpr (Sym) mx_j[Vsig] = mx[Vsig];
   }
 
   KOKKOS_FORCEINLINE_FUNCTION void pair(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim], Real r2,
-                                        int mirror, Real (&sum)[n_sum], Real (&mx)[1]) const {
+                                        int mirror, Real (&sum)[n_sum], Real (&mx)[n_max]) const {
     evaluate<false>(iv, jv, dx, r2, mirror, sum, mx, sum, mx);
   }
   KOKKOS_FORCEINLINE_FUNCTION void pair_sym(const I& iv, const Real (&jv)[n_j], const Real (&dx)[Dim],
-                                            Real r2, int mirror, Real (&sum)[n_sum], Real (&mx)[1],
-                                            Real (&sum_j)[n_sum], Real (&mx_j)[1]) const {
+                                            Real r2, int mirror, Real (&sum)[n_sum], Real (&mx)[n_max],
+                                            Real (&sum_j)[n_sum], Real (&mx_j)[n_max]) const {
     evaluate<true>(iv, jv, dx, r2, mirror, sum, mx, sum_j, mx_j);
   }
 
@@ -252,7 +281,11 @@ struct ForceEval {
       // only dissipation changes the entropic function
       rate_out(i) = (s.gamma - Real(1)) / math::pow(iv.rho, s.gamma - Real(1)) * acc.sum[Du];
     }
-    f.vsig(i) = acc.max[0] > iv.c ? acc.max[0] : iv.c;
+    f.vsig(i) = acc.max[Vsig] > iv.c ? acc.max[Vsig] : iv.c;
+    if constexpr (CondSwitch) {  // i itself counts among its neighbours (the half shell skips the self pair)
+      lap_out(i) = Real(2) * acc.sum[LapU];
+      alpha_ngb_out(i) = acc.max[AlphaNgb] > iv.av ? acc.max[AlphaNgb] : iv.av;
+    }
   }
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 // The force recipe: what one force evaluation runs, in order, over the active
 // particles: bin + reorder into cell order, density and h, IAD matrices, the
-// EOS, per-particle force factors, the force pairs' reach, the force pass. It owns the
+// EOS, the viscosity switch, per-particle force factors, the force pairs'
+// reach, the force pass, the conductivity switch (from the force pass's sums). It owns the
 // scratch of those passes (cell list, density solver, a_new, rates, IAD,
 // factors). The active set is the seam: every particle under global steps, the
 // particles ending a step under individual ones (and, with MPI, the owned ones).
@@ -32,8 +33,6 @@ struct NoGhosts {
   void iad_done(const P&, const M&) const {}
   template <class P>
   void switch_done(const P&) const {}
-  template <class P>
-  void conductivity_done(const P&) const {}
   // Whether the half shell runs over every particle (its inactive results
   // unused): beyond half the particles active it is cheaper than gathering.
   bool half_shell_over_all(int active, int n) const { return 2 * active > n; }
@@ -105,8 +104,6 @@ class ForceRecipe {
     update_thermodynamics(ps, opt);
     update_viscosity_switch(ps, opt, K::radius, active, elapsed, divv_before_);
     ghosts.switch_done(ps);
-    update_conductivity_switch<K, Shapes::density>(ps, cells_, opt, active, elapsed, conductivity_);
-    ghosts.conductivity_done(ps);
     prepare_forces(ps, opt, factors_);
     // The half shell runs every pair once, so every particle; a subset gathers,
     // at about twice the cost per particle: beyond half the particles active
@@ -123,7 +120,10 @@ class ForceRecipe {
       pair_scratch_.owned_before = ghosts.owned_before();
     else
       pair_scratch_.owned_before = IndexView<Space>();
+    if (opt.conductivity_switch_active()) conductivity_.allocate(padded(n));
     with_force_scheme(opt, [&](auto scheme) { force_pass<decltype(scheme)>(ps, opt, pass, half_shell); });
+    // alpha_D for the active particles' next evaluation (ghosts take it from their owners then)
+    update_conductivity_switch<K>(ps, opt, active, elapsed, conductivity_);
     return true;
   }
 
@@ -139,9 +139,19 @@ class ForceRecipe {
   template <class Scheme>
   void force_pass(const Particles& ps, const PhysicsOptions& opt, const ActiveSet<Space>& pass,
                   bool half_shell) {
-    using Eval = ForceEval<Dim, Space, K, typename Scheme::visc, Scheme::cond, Scheme::iad>;
-    const Eval ev{
-        FluidViews<Dim, Space>::from(ps), factors_, iad_, search_, force_settings(opt), a_new_, rate_new_};
+    using Eval =
+        ForceEval<Dim, Space, K, typename Scheme::visc, Scheme::cond, Scheme::iad, Scheme::cond_switch>;
+    const auto switch_alpha = opt.has_alpha_field() ? ps.scalar(Scalar::ViscosityAlpha) : factors_.alpha;
+    const Eval ev{FluidViews<Dim, Space>::from(ps),
+                  factors_,
+                  iad_,
+                  search_,
+                  force_settings(opt),
+                  a_new_,
+                  rate_new_,
+                  Scheme::cond_switch ? switch_alpha : ScalarView<Space>(),
+                  conductivity_.lap_u,
+                  conductivity_.alpha_ngb};
     if constexpr (Shapes::force == LoopShape::HalfShell) {
       if (half_shell)
         for_each_neighbor<LoopShape::HalfShell>("ksph::forces", cells_, ps.position(), ev, pass,
@@ -163,6 +173,8 @@ class ForceRecipe {
   const VectorView<Dim, Space>& a_new() const { return a_new_; }
   const ScalarView<Space>& rate_new() const { return rate_new_; }
   const DensityReport& density_report() const { return density_report_; }
+  // The conductivity switch's inputs from the last force pass (slots in cell order).
+  const ConductivityScratch<Space>& conductivity_sums() const { return conductivity_; }
   int force_slabs() const { return pair_scratch_.slabs; }
   long evaluations() const { return evaluations_; }
   long density_iterations() const { return density_iterations_; }

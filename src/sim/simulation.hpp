@@ -342,6 +342,8 @@ class Simulation {
 
   // Slabs of the last half-shell force pass (0: it ran gather-style).
   int force_slabs() const { return forces_.force_slabs(); }
+  // The SPHENIX switch's Laplacian of u and neighbours' largest alpha, from the last force pass.
+  const ConductivityScratch<Space>& conductivity_sums() const { return forces_.conductivity_sums(); }
 
   // Time per phase, and the density iterations over all force evaluations.
   PhaseTimes& times() { return times_; }
