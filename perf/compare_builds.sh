@@ -9,24 +9,18 @@
 # e.g. a build of the last commit in a temporary folder against build/openmp/ksph.
 # 2 threads, one snapshot, no last good state. Run it with nothing else on the machine.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/common.sh" compare
 old=$1 new=$2 n=${3:-48} reps=${4:-2}
 shift $(($# < 4 ? $# : 4))
-work=$(mktemp -d "${TMPDIR:-/tmp}/ksph-compare.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-export OMP_PROC_BIND=false
 echo "build,n,wall_seconds,loop_seconds,L1_rho_binned,energy_drift,particle_updates"
 for _ in $(seq "$reps"); do
   for b in old new; do
     exe=$old
     [ "$b" = new ] && exe=$new
     rm -rf "$work/$b"
-    t0=$(date +%s.%N)
-    "$exe" run "$root/inputs/sedov_blast_3d.toml" --set initial.n="$n" --set time.snapshots=1 \
-      --set output.last_good_every=0 "$@" --out "$work/$b" --kokkos-threads=2 >/dev/null 2>"$work/log" ||
-      { cat "$work/log" >&2; exit 1; }
-    t1=$(date +%s.%N)
-    /usr/bin/python3 - "$work/$b/summary.json" "$b" "$n" "$(echo "$t1 - $t0" | bc -l)" <<'PY'
+    w=$(wall "$work/log" "$exe" run "$root/inputs/sedov_blast_3d.toml" --set initial.n="$n" --set time.snapshots=1 \
+      --set output.last_good_every=0 "$@" --out "$work/$b" --kokkos-threads=2) || { cat "$work/log" >&2; exit 1; }
+    $py - "$work/$b/summary.json" "$b" "$n" "$w" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); t = s.get("time_steps", {})
 print(f'{sys.argv[2]},{sys.argv[3]},{float(sys.argv[4]):.2f},{s["wall_seconds"]:.2f},{s["errors"]["L1_rho_binned"]:.5f},'

@@ -13,19 +13,14 @@
 # own method; the others change one or more of its settings). Default sizes
 # 24 32 48; ~12 min.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-py=/usr/bin/python3
+source "$(dirname "$0")/common.sh" sedov-methods
 sizes=${1:-"24 32 48"}
 variants=${2:-"default: last_default:physics.cfl=0.3,physics.time_step_limiter_ratio=4 eta1.08:physics.eta=1.08 \
 eta1.08_ratio4:physics.eta=1.08,physics.time_step_limiter_ratio=4 eta1.08_cfl0.3:physics.eta=1.08,physics.cfl=0.3 \
 eta1.05:physics.eta=1.05 eta1.08_global:physics.eta=1.08,physics.time_steps=global"}
 bash "$root/scripts/build.sh" --target ksph
 bin="$root/build/openmp/ksph"
-mkdir -p "$root/perf/results"
 out="$root/perf/results/sedov_methods.csv"
-work=$(mktemp -d "${TMPDIR:-/tmp}/ksph-sedov-methods.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-export OMP_PROC_BIND=false
 
 echo "method,n,particles,wall_seconds,L1_rho_binned,peak_density,energy_drift,particle_updates" >"$out"
 for n in $sizes; do
@@ -35,11 +30,9 @@ for n in $sizes; do
     IFS=',' read -r -a kv <<<"${v#*:}"
     for s in "${kv[@]}"; do [ -n "$s" ] && sets+=(--set "$s"); done
     d="$work/$label$n"
-    t0=$(date +%s.%N)
-    "$bin" run "$root/inputs/sedov_blast_3d.toml" --set initial.n="$n" --set time.end=0.1 --set time.snapshots=1 \
-      "${sets[@]}" --out "$d" --kokkos-threads=2 >"$work/log" 2>&1 || { cat "$work/log" >&2; exit 1; }
-    t1=$(date +%s.%N)
-    $py - "$d/summary.json" "$label" "$n" "$(echo "$t1 - $t0" | bc -l)" >>"$out" <<'PY'
+    w=$(wall "$work/log" "$bin" run "$root/inputs/sedov_blast_3d.toml" --set initial.n="$n" --set time.end=0.1 \
+      --set time.snapshots=1 "${sets[@]}" --out "$d" --kokkos-threads=2) || { cat "$work/log" >&2; exit 1; }
+    $py - "$d/summary.json" "$label" "$n" "$w" >>"$out" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); e = s["errors"]
 print(f"{sys.argv[2]},{sys.argv[3]},{s['particles']},{float(sys.argv[4]):.2f},{e['L1_rho_binned']:.5f},"

@@ -15,27 +15,13 @@
 # are the whole process for both codes. Without SWIFT_SPHENIX only ksph runs.
 # Run it with nothing else on the machine.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-py=/usr/bin/python3
+source "$(dirname "$0")/common.sh" sedov-swift
 ksph_sizes=${1:-"24 32 40 48 56 64"}
 swift_sizes=${2:-"32 48 64"}
 bash "$root/scripts/build.sh" --target ksph score_sedov
 bin="$root/build/openmp"
-mkdir -p "$root/perf/results"
 out="$root/perf/results/sedov_swift.csv"
-work=$(mktemp -d "${TMPDIR:-/tmp}/ksph-sedov-swift.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-export OMP_PROC_BIND=false
 threads=2
-# wall LOG CMD...: runs CMD with its stdout and stderr in LOG, prints its wall seconds
-wall() {
-  local log=$1 t0 t1
-  shift
-  t0=$(date +%s.%N)
-  "$@" >"$log" 2>&1 || return 1
-  t1=$(date +%s.%N)
-  echo "$t1 - $t0" | bc -l
-}
 
 echo "code,method,n,particles,wall_seconds,L1_rho_binned,peak_density,shock_radius,shock_radius_exact,candidates_density,candidates_force" >"$out"
 for n in $ksph_sizes; do

@@ -13,15 +13,10 @@
 # output excluded, from summary.json; SWIFT: the per-step wall-clock times of
 # its timesteps file after the first step; SPH-EXA: its per-iteration times).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/common.sh" step
 quick=${1:-}
-py=/usr/bin/python3
 bash "$root/scripts/build.sh" --target ksph ksph_float
-mkdir -p "$root/perf/results"
 out="$root/perf/results/step.csv"
-work=$(mktemp -d "${TMPDIR:-/tmp}/ksph-step.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-export OMP_PROC_BIND=false
 threads=$(seq 1 "$(nproc)")
 classic=(--set physics.kernel=cubic --set physics.formulation=entropy --set physics.viscosity.switch=none
   --set physics.viscosity.alpha=0.8 --set physics.viscosity.balsara=true)

@@ -11,14 +11,9 @@
 # Both runs write one snapshot and keep no last good state (output costs
 # alike); the rate column is particle updates per second of the step loop.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-py=/usr/bin/python3
+source "$(dirname "$0")/common.sh" time-steps
 [ -x "$root/build/openmp/ksph" ] || bash "$root/scripts/build.sh" --target ksph
-mkdir -p "$root/perf/results"
 out="$root/perf/results/time_steps.csv"
-work=$(mktemp -d "${TMPDIR:-/tmp}/ksph-time-steps.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-export OMP_PROC_BIND=false
 if [ "${1:-}" = quick ]; then sizes=(32 48); elif [ $# -gt 0 ]; then sizes=("$@"); else sizes=(64 100); fi
 echo "n,particles,mode,threads,wall_seconds,substeps,particle_updates,update_speedup,updates_per_second,L1_rho_binned,energy_drift" >"$out"
 for n in "${sizes[@]}"; do

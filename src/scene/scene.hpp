@@ -79,19 +79,20 @@ inline PhysicsOptions read_physics(SceneDoc& doc, int dim, bool individual_by_de
                                       {"individual", "global"}) == "individual";
   // the limiter's keys do nothing on global steps (or, the ratio, without the
   // limiter): say so rather than "unknown key"
-  const char* limiter_keys[] = {"physics.time_step_limiter", "physics.time_step_limiter_ratio"};
-  for (const char* key : limiter_keys)
-    if (!o.individual_steps && doc.has(key))
-      doc.fail_key(key, "applies only with physics.time_steps = \"individual\"");
-  if (o.individual_steps) o.step_limiter = doc.get_bool("physics.time_step_limiter", def.step_limiter);
-  if (o.individual_steps && !o.step_limiter && doc.has(limiter_keys[1]))
-    doc.fail_key(limiter_keys[1], "applies only with physics.time_step_limiter = true");
-  if (o.individual_steps && o.step_limiter) {
-    const long ratio = doc.get_int("physics.time_step_limiter_ratio", def.step_ratio);
-    if (!PhysicsOptions::step_ratio_allowed(ratio))
-      doc.fail_value("physics.time_step_limiter_ratio", "2, 4 or 8 (a power of two)",
-                     static_cast<double>(ratio));
-    o.step_ratio = static_cast<int>(ratio);
+  const char *limiter_key = "physics.time_step_limiter", *ratio_key = "physics.time_step_limiter_ratio";
+  if (!o.individual_steps) {
+    for (const char* key : {limiter_key, ratio_key})
+      if (doc.has(key)) doc.fail_key(key, "applies only with physics.time_steps = \"individual\"");
+  } else {
+    o.step_limiter = doc.get_bool(limiter_key, def.step_limiter);
+    if (!o.step_limiter && doc.has(ratio_key))
+      doc.fail_key(ratio_key, "applies only with physics.time_step_limiter = true");
+    if (o.step_limiter) {
+      const long ratio = doc.get_int(ratio_key, def.step_ratio);
+      if (!PhysicsOptions::step_ratio_allowed(ratio))
+        doc.fail_value(ratio_key, "2, 4 or 8 (a power of two)", static_cast<double>(ratio));
+      o.step_ratio = static_cast<int>(ratio);
+    }
   }
   o.gradient = doc.get_choice("physics.gradient", def.gradient == Gradient::IAD ? "iad" : "kernel",
                               {"kernel", "iad"}) == "iad"
