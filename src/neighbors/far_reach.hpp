@@ -64,4 +64,21 @@ void far_reach(const CellList<Dim, Space>& cells, const CoordView<Dim, Space>& x
   for_each_neighbor<Shape>("ksph::far_reach", cells, x, ev, active);
 }
 
+// The radius a half shell over all n particles needs (neighbors/shape_half_shell.hpp):
+// the largest R_j over the j it pairs with i from i's side only, the ones ahead
+// of i. A pair with j behind i is swept from j, whose own radius covers R_i
+// that way, so about half the candidates suffice. Only for a half shell that
+// runs with slabs: its gather-style fallback needs far_reach().
+template <int Dim, class Space>
+void far_reach_ahead(const CellList<Dim, Space>& cells, const CoordView<Dim, Space>& x,
+                     const ScalarView<Space>& h, double scale, const ReachMap<Dim, Space>& reach, int n,
+                     const ScalarView<Space>& out) {
+  static_assert(is_host_space<Space>, "the half shell runs on host spaces only");
+  using Eval = FarReachEval<Dim, Space>;
+  const Eval ev{x, h, static_cast<Real>(scale), reach.lookup(), out};
+  if (n == 0) return;
+  if (!cells.reordered()) throw std::logic_error("ksph::far_reach_ahead: particles not in cell order");
+  detail::run_host_ahead("ksph::far_reach_ahead", detail::LoopData<Dim, Space, Eval>(cells, x, ev), ev, n);
+}
+
 }  // namespace ksph

@@ -49,6 +49,59 @@ namespace detail {
 
 inline constexpr int kMinSlabs = 4;
 
+// The slabs of a half shell whose largest search radius is R_max (0: too few,
+// the pass runs gather-style).
+template <int Dim>
+int half_shell_slabs(const CellGrid<Dim>& g, double R_max) {
+  constexpr int a = Dim - 1;  // slabs along the slowest axis
+  const double cell = g.extent[a] / g.n[a];
+  const int thick = std::max(1, static_cast<int>(std::ceil(R_max / cell * (1.0 + 1e-12))));
+  int K = g.n[a] / thick;
+  if (g.periodic[a] && K % 2) --K;
+  return K < kMinSlabs ? 0 : K;  // a fixed rule, so the shape never depends on the thread count
+}
+
+// The first slot of (non-mirror) window w that the half shell pairs with
+// particle i in cell ci: the window's images ahead of i in the order of (image
+// cell along the slowest axis, ..., along x, slot); w.end when none is.
+template <int Dim>
+inline int half_shell_begin(const int (&ci)[Dim], int i, const CellGrid<Dim>& g, const Window<Dim>& w) {
+  int order = 0;  // +1: the window's images lie ahead of i, -1: behind, 0: i's own row
+  for (int d = Dim - 1; d >= 1 && order == 0; --d) {
+    const int img = w.cell[d] + w.wrap[d] * g.n[d];
+    order = img > ci[d] ? 1 : (img < ci[d] ? -1 : 0);
+  }
+  if (order == 0) order = w.wrap[0] > 0 ? 1 : (w.wrap[0] < 0 ? -1 : 0);
+  if (order < 0) return w.end;
+  return order > 0 ? w.begin : std::max(w.begin, i + 1);
+}
+
+// A gather over what the half shell sweeps from each particle: every mirror
+// window, and of the others the slots ahead of it (half_shell_begin). A pass
+// whose result only the half shell reads (the force's search radius:
+// neighbors/far_reach.hpp) needs no more than that.
+template <int Dim, class Space, class Eval>
+void run_host_ahead(const std::string& name, const LoopData<Dim, Space, Eval>& L, const Eval& ev, int n) {
+  using Policy = Kokkos::RangePolicy<Space, Kokkos::Schedule<Kokkos::Dynamic>>;
+  Kokkos::parallel_for(name, Policy(0, n, Kokkos::ChunkSize(16)), [=](int i) {
+    const auto iv = ev.load_i(i);
+    double xi[Dim];
+    int ci[Dim];
+    for (int d = 0; d < Dim; ++d) xi[d] = L.x(i, d), ci[d] = L.g.coord(xi[d], d);
+    const double R = ev.radius(i, iv);
+    const Real R2 = static_cast<Real>(R * R);
+    SumsOf<Eval> acc;
+    acc.init();
+    for_each_window(L.g, L.offsets, xi, R, [&](const Window<Dim>& w) {
+      if (w.mirror) return window_sums<Dim>(ev, iv, L.jp, L.xp, w, R2, acc);
+      Window<Dim> ahead = w;
+      ahead.begin = half_shell_begin(ci, i, L.g, w);
+      if (ahead.begin < ahead.end) window_sums<Dim>(ev, iv, L.jp, L.xp, ahead, R2, acc);
+    });
+    ev.finish(i, iv, acc);
+  });
+}
+
 // One window ahead of i, from slot `begin`: i's sums as in window_sums, j's
 // added into the sums `out`. Lanes past the window's end add zero, so they
 // store the value they loaded: the caller points `out` at a private copy
@@ -121,11 +174,8 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
       name + "::radius", Kokkos::RangePolicy<Space>(0, n),
       [=](int i, double& m) { m = std::max(m, ev.radius(i, ev.load_i(i))); }, Kokkos::Max<double>(R_max));
   if (scratch.global_max) R_max = scratch.global_max(R_max);
-  const double cell = g.extent[a] / g.n[a];
-  const int thick = std::max(1, static_cast<int>(std::ceil(R_max / cell * (1.0 + 1e-12))));
-  int K = g.n[a] / thick;
-  if (g.periodic[a] && K % 2) --K;
-  if (K < kMinSlabs) {  // a fixed rule, so the shape never depends on the thread count
+  const int K = half_shell_slabs(g, R_max);
+  if (K == 0) {
     scratch.slabs = 0;
     run_host<false>(name, L, ev, ActiveSet<Space>::all(n));
     return;
@@ -185,14 +235,7 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
             if (!ghost_i) window_sums<Dim>(ev, iv, L.jp, L.xp, w, R2, acc);
             return;
           }
-          int order = 0;  // +1: the window's images lie ahead of i, -1: behind, 0: i's own row
-          for (int d = Dim - 1; d >= 1 && order == 0; --d) {
-            const int img = w.cell[d] + w.wrap[d] * g.n[d];
-            order = img > ci[d] ? 1 : (img < ci[d] ? -1 : 0);
-          }
-          if (order == 0) order = w.wrap[0] > 0 ? 1 : (w.wrap[0] < 0 ? -1 : 0);
-          if (order < 0) return;
-          const int begin = order > 0 ? w.begin : std::max(w.begin, i + 1);
+          const int begin = half_shell_begin(ci, i, g, w);
           if (begin >= w.end || (ghost_i && ob(w.end) == ob(begin))) return;
           if (safe(begin, w.end)) {
             window_sums_sym<Dim>(ev, iv, L.jp, L.xp, w, begin, R2, acc, out);

@@ -113,9 +113,9 @@ class ForceRecipe {
     const bool half_shell = Shapes::force == LoopShape::HalfShell &&
                             ghosts.half_shell_over_all(active.count, static_cast<int>(n));
     const ActiveSet<Space> pass = half_shell ? ActiveSet<Space>::all(static_cast<int>(n)) : active;
-    // force pairs count within either support: each particle's search radius
-    force_reach(ps, pass);
     pair_scratch_.global_max = Ghosts::global_max;
+    // force pairs count within either support: each particle's search radius
+    force_reach(ps, pass, half_shell);
     if constexpr (Ghosts::distributed)
       pair_scratch_.owned_before = ghosts.owned_before();
     else
@@ -127,13 +127,33 @@ class ForceRecipe {
     return true;
   }
 
-  // search_(i): the largest support that reaches particle i (its own included).
-  void force_reach(const Particles& ps, const ActiveSet<Space>& pass) {
+  // search_(i): the largest support that reaches particle i (its own included);
+  // for a half shell over every particle, of the particles ahead of i only.
+  void force_reach(const Particles& ps, const ActiveSet<Space>& pass, bool half_shell = false) {
     const auto h = ps.scalar(Scalar::SmoothingLength);
     if (search_.extent(0) < padded(ps.size()))
       search_ = ScalarView<Space>("ksph::force::search", padded(ps.size()));
     reach_.build(cells_, SupportRadius{h});
+    if constexpr (Shapes::force == LoopShape::HalfShell) {
+      if (half_shell) {
+        far_reach_ahead(cells_, ps.position(), h, K::radius, reach_, pass.count, search_);
+        if (half_shell_has_slabs(pass.count)) return;  // else it gathers: every j's reach counts
+      }
+    }
     far_reach<Shapes::density>(cells_, ps.position(), h, K::radius, reach_, pass, search_);
+  }
+
+  // Whether the half shell over n particles with today's search radii runs in
+  // slabs (the same rule and inputs as detail::run_half_shell's).
+  bool half_shell_has_slabs(int n) const {
+    const auto search = search_;
+    double R_max = 0.0;
+    Kokkos::parallel_reduce(
+        "ksph::force::search_max", Kokkos::RangePolicy<Space>(0, n),
+        KOKKOS_LAMBDA(int i, double& m) { m = math::max(m, static_cast<double>(search(i))); },
+        Kokkos::Max<double>(R_max));
+    if (pair_scratch_.global_max) R_max = pair_scratch_.global_max(R_max);
+    return detail::half_shell_slabs(cells_.grid(), R_max) > 0;
   }
 
   template <class Scheme>
