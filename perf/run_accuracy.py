@@ -2,6 +2,7 @@
 """Error against run time: resolution ladders per problem and method.
 
     /usr/bin/python3 perf/run_accuracy.py KSPH OUT_DIR [--quick] [PROBLEM...]
+    /usr/bin/python3 perf/run_accuracy.py - OUT_DIR --replot [PROBLEM...]   (figures from the CSVs)
 
 Runs `ksph run` on the shipped scenes at several resolutions and methods,
 reads each run's error (summary.json) and wall seconds of the step loop, and
@@ -23,6 +24,7 @@ args = [a for a in sys.argv[1:] if not a.startswith("--")]
 KSPH, OUT = args[0], args[1]
 ONLY = set(args[2:])
 QUICK = "--quick" in sys.argv
+REPLOT = "--replot" in sys.argv
 INPUTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "inputs")
 
 # SWIFT 2025 (gadget2 = classic, sphenix = modern) on this machine, one core, L1 of rho
@@ -169,15 +171,27 @@ def write(name, p, rows):
     ax.set_ylabel(p["label"])
     ax.set_title(f"{name}: error against run time")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(OUT, f"accuracy_{name}.png"), dpi=110)
+    # below the axes: inside, it hid the largest rungs
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14))
+    fig.savefig(os.path.join(OUT, f"accuracy_{name}.png"), dpi=110, bbox_inches="tight")
     plt.close(fig)
     return orders
 
 
+def read(name):
+    import csv
+    with open(os.path.join(OUT, f"accuracy_{name}.csv")) as f:
+        return [(r["method"], int(r["resolution"]), int(r["particles"]), int(r["steps"]), float(r["wall_s"]),
+                 float(r["error"])) for r in csv.DictReader(f)]
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
+    if REPLOT:
+        for name, p in PROBLEMS.items():
+            if (not ONLY or name in ONLY) and os.path.exists(os.path.join(OUT, f"accuracy_{name}.csv")):
+                write(name, p, read(name))
+        return
     with tempfile.TemporaryDirectory() as tmp:
         for name, p in PROBLEMS.items():
             if ONLY and name not in ONLY:
