@@ -31,6 +31,10 @@ template <class Space>
 struct PairScratch {
   Kokkos::View<Real**, Kokkos::LayoutLeft, typename Space::memory_space> sums;
   int slabs = 0;  // slabs of the last pass; 0: it ran gather-style (too few slabs)
+  // >= 0: the slab count the caller already worked out from the same radii
+  // (half_shell_slabs), used by the next pass instead of its own maximum (one
+  // reduction, and on several ranks one message, less); the pass resets it.
+  int planned_slabs = -1;
   // The largest radius over every rank (several MPI ranks): the slabs, and so
   // each particle's order of sums, must not depend on which particles a rank holds.
   double (*global_max)(double) = nullptr;
@@ -169,12 +173,16 @@ void run_half_shell(const std::string& name, const LoopData<Dim, Space, Eval>& L
   const CellGrid<Dim> g = L.g;
   constexpr int a = Dim - 1;  // slabs along the slowest axis
   // slabs at least one search radius thick
-  double R_max = 0.0;
-  Kokkos::parallel_reduce(
-      name + "::radius", Kokkos::RangePolicy<Space>(0, n),
-      [=](int i, double& m) { m = std::max(m, ev.radius(i, ev.load_i(i))); }, Kokkos::Max<double>(R_max));
-  if (scratch.global_max) R_max = scratch.global_max(R_max);
-  const int K = half_shell_slabs(g, R_max);
+  int K = scratch.planned_slabs;
+  scratch.planned_slabs = -1;
+  if (K < 0) {
+    double R_max = 0.0;
+    Kokkos::parallel_reduce(
+        name + "::radius", Kokkos::RangePolicy<Space>(0, n),
+        [=](int i, double& m) { m = std::max(m, ev.radius(i, ev.load_i(i))); }, Kokkos::Max<double>(R_max));
+    if (scratch.global_max) R_max = scratch.global_max(R_max);
+    K = half_shell_slabs(g, R_max);
+  }
   if (K == 0) {
     scratch.slabs = 0;
     run_host<false>(name, L, ev, ActiveSet<Space>::all(n));

@@ -137,15 +137,16 @@ class ForceRecipe {
     if constexpr (Shapes::force == LoopShape::HalfShell) {
       if (half_shell) {
         far_reach_ahead(cells_, ps.position(), h, K::radius, reach_, pass.count, search_);
-        if (half_shell_has_slabs(pass.count)) return;  // else it gathers: every j's reach counts
+        if (plan_half_shell_slabs(pass.count) > 0) return;  // else it gathers: every j's reach counts
       }
     }
     far_reach<Shapes::density>(cells_, ps.position(), h, K::radius, reach_, pass, search_);
   }
 
-  // Whether the half shell over n particles with today's search radii runs in
-  // slabs (the same rule and inputs as detail::run_half_shell's).
-  bool half_shell_has_slabs(int n) const {
+  // The slabs of the half shell over n particles with today's search radii
+  // (detail::run_half_shell's rule and inputs; 0: it gathers), handed to that
+  // pass so that it does not work them out again.
+  int plan_half_shell_slabs(int n) {
     const auto search = search_;
     double R_max = 0.0;
     Kokkos::parallel_reduce(
@@ -153,7 +154,8 @@ class ForceRecipe {
         KOKKOS_LAMBDA(int i, double& m) { m = math::max(m, static_cast<double>(search(i))); },
         Kokkos::Max<double>(R_max));
     if (pair_scratch_.global_max) R_max = pair_scratch_.global_max(R_max);
-    return detail::half_shell_slabs(cells_.grid(), R_max) > 0;
+    pair_scratch_.planned_slabs = detail::half_shell_slabs(cells_.grid(), R_max);
+    return pair_scratch_.planned_slabs;
   }
 
   template <class Scheme>
