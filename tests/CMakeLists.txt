@@ -15,6 +15,7 @@ ksph_test(test_loop_shapes)
 ksph_test(test_force_shapes)
 ksph_test(test_cell_list)
 ksph_test(test_domain_map)
+ksph_test(test_particle_records)
 
 # Bitwise reproducibility: the same digest with 1 and 2 OpenMP threads.
 kokkos_check(DEVICES OPENMP RETURN_VALUE _ksph_has_openmp)

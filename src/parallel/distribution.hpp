@@ -258,7 +258,9 @@ class Distribution {
   // domain cells goes there; they arrive after the owned ones. With a region,
   // only of the region's cells (and `rings` widths around them): the other
   // cells hold no active particle, and what their particles compute is not used.
-  void add_ghosts(Particles& ps, double width, const ActiveRegion* region = nullptr) {
+  // sent: the attributes a ghost carries (null: all; the others arrive NaN).
+  void add_ghosts(Particles& ps, double width, const ActiveRegion* region = nullptr,
+                  const FieldSet* sent = nullptr) {
     n_own_ = static_cast<int>(ps.size());
     map_.set_halo_width(width, comm_.rank());
     HaloLists<Dim> narrow;
@@ -286,9 +288,9 @@ class Distribution {
       send_.insert(send_.end(), to[r].begin(), to[r].end());
     }
     RecordBuffer<Space> arrived;
-    n_ghost_ = exchange(ps, send_, rows_to_, arrived, rows_from_);
+    n_ghost_ = exchange(ps, send_, rows_to_, arrived, rows_from_, sent);
     ps.resize(n_own_ + n_ghost_);
-    if (n_ghost_) Records::unpack(ps, arrived, n_own_, n_ghost_);
+    if (n_ghost_) Records::unpack(ps, arrived, n_own_, n_ghost_, sent);
     send_idx_ = detail::to_device<Space>(send_, "ksph::dist::send");
     has_ghosts_ = true;
     located_ = false;
@@ -414,18 +416,19 @@ class Distribution {
                            std::max(1, n));
   }
 
-  // Particles idx (rows_to[r] for rank r, in rank order) as records -> the records
-  // other ranks sent here (returns how many).
+  // Particles idx (rows_to[r] for rank r, in rank order) as records (of the
+  // attributes in sent; null: all) -> the records other ranks sent here (returns how many).
   int exchange(const Particles& ps, const std::vector<int>& idx, const std::vector<long>& rows_to,
-               RecordBuffer<Space>& in, std::vector<long>& rows_from) {
+               RecordBuffer<Space>& in, std::vector<long>& rows_from, const FieldSet* sent = nullptr) {
     comm_.exchange_counts(rows_to, rows_from);
     long got = 0;
     for (long c : rows_from) got += c;
-    const int cols = Records::columns(ps);
+    const int cols = Records::columns(ps, sent);
     const RecordBuffer<Space> out =
         buffer(out_store_, static_cast<long>(idx.size()), cols, "ksph::dist::out");
     if (!idx.empty())
-      Records::pack(ps, detail::to_device<Space>(idx, "ksph::dist::pack"), static_cast<int>(idx.size()), out);
+      Records::pack(ps, detail::to_device<Space>(idx, "ksph::dist::pack"), static_cast<int>(idx.size()), out,
+                    sent);
     in = buffer(in_store_, got, cols, "ksph::dist::in");
     transfer(out, rows_to, in, rows_from, cols);
     return static_cast<int>(got);

@@ -21,6 +21,23 @@
 
 namespace ksph {
 
+// What a ghost carries when it arrives: what is read from it before a
+// refresh above brings the rest (Records leave the other attributes NaN, so a
+// pass that read one would show at once). Beside id, position, velocity, mass:
+//   h, time bin     a due ghost wakes this rank's particles within its support
+//   u or A          the EOS on the ghosts, the conductivity
+//   alpha_D         the conductivity switch's (changes after the force pass only)
+// Left out: acceleration, rates, the last step, signal speed (only a particle's
+// own kick and step read them), P and c (the EOS makes them), and the fields
+// of the density and switch refreshes. 3D Sedov: 12 doubles a ghost, not 27.
+inline FieldSet ghost_record_fields() {
+  FieldSet f;
+  for (Scalar s : {Scalar::SmoothingLength, Scalar::TimeBin, Scalar::InternalEnergy, Scalar::Entropy,
+                   Scalar::DiffusionAlpha})
+    f.add(s);
+  return f;
+}
+
 template <int Dim, class Space>
 struct GhostSync {
   Distribution<Dim, Space>* dist;

@@ -2,9 +2,11 @@
 // A particle as one row of doubles, for messages between ranks: every
 // attribute the ParticleSet allocated (scalars, position and vector
 // components, the id's bits), so a particle that moves to another rank keeps
-// its whole state, TimeBin and TimeStep included. Real converts to double and
+// its whole state, TimeBin and TimeStep included; or, for a ghost, only the
+// attributes its neighbours read before a refresh brings the rest. Real converts to double and
 // back exactly; the id is copied bit for bit.
 #include <cstring>
+#include <limits>
 #include <utility>
 
 #include "core/particle_set.hpp"
@@ -58,44 +60,49 @@ template <int Dim, class Space>
 struct ParticleRecords {
   using Particles = ParticleSet<Dim, Space>;
 
-  // Doubles per particle.
-  static int columns(const Particles& ps) {
-    int c = 1 + Dim;  // id, position
-    for (int f = 0; f < kScalarCount; ++f) c += ps.has(static_cast<Scalar>(f));
-    for (int f = 0; f < kVectorCount; ++f)
-      if (f != static_cast<int>(Vector::Position)) c += ps.has(static_cast<Vector>(f)) ? Dim : 0;
-    return c;
+  // Doubles per particle: id, position, and every allocated attribute of `sent`
+  // (all of them when sent is null).
+  static int columns(const Particles& ps, const FieldSet* sent = nullptr) {
+    return columns_of(ps, sent).width();
   }
 
-  // Every allocated attribute as a pointer to its values, in record order (a
-  // component of a LayoutLeft vector is contiguous), so that one kernel moves
-  // whole rows: a kernel per column wrote one value into every row's cache
-  // line and went through the buffer once per column.
+  // The attributes a record carries as pointers to their values, in record
+  // order (a component of a LayoutLeft vector is contiguous), so that one
+  // kernel moves whole rows: a kernel per column wrote one value into every
+  // row's cache line and went through the buffer once per column. `left`: the
+  // allocated attributes a record leaves out.
   struct Columns {
     static constexpr int kMaxReal = kScalarCount + kVectorCount * Dim;
     ParticleId* ids;
     Coord* coord[Dim];
     Real* real[kMaxReal];
-    int n_real;
+    Real* left[kMaxReal];
+    int n_real, n_left;
+    int width() const { return 1 + Dim + n_real; }
   };
-  static Columns columns_of(const Particles& ps) {
+  static Columns columns_of(const Particles& ps, const FieldSet* sent = nullptr) {
     Columns c{};
     c.ids = ps.ids().data();
     for (int d = 0; d < Dim; ++d) c.coord[d] = ps.position().data() + d * ps.position().stride(1);
-    for (int f = 0; f < kScalarCount; ++f)
-      if (ps.has(static_cast<Scalar>(f))) c.real[c.n_real++] = ps.scalar(static_cast<Scalar>(f)).data();
-    for (int f = 0; f < kVectorCount; ++f)
-      if (f != static_cast<int>(Vector::Position) && ps.has(static_cast<Vector>(f))) {
-        const auto v = ps.vector(static_cast<Vector>(f));
-        for (int d = 0; d < Dim; ++d) c.real[c.n_real++] = v.data() + d * v.stride(1);
+    auto add = [&](Real* p, bool in) { (in ? c.real[c.n_real++] : c.left[c.n_left++]) = p; };
+    for (int f = 0; f < kScalarCount; ++f) {
+      const auto s = static_cast<Scalar>(f);
+      if (ps.has(s)) add(ps.scalar(s).data(), !sent || sent->has(s));
+    }
+    for (int f = 0; f < kVectorCount; ++f) {
+      const auto w = static_cast<Vector>(f);
+      if (w != Vector::Position && ps.has(w)) {
+        const auto v = ps.vector(w);
+        for (int d = 0; d < Dim; ++d) add(v.data() + d * v.stride(1), !sent || sent->has(w));
       }
+    }
     return c;
   }
 
   // Rows 0..count-1 of buf from particles idx(0..count-1).
   static void pack(const Particles& ps, const IndexView<Space>& idx, int count,
-                   const RecordBuffer<Space>& buf) {
-    const Columns c = columns_of(ps);
+                   const RecordBuffer<Space>& buf, const FieldSet* sent = nullptr) {
+    const Columns c = columns_of(ps, sent);
     Kokkos::parallel_for(
         "ksph::records::pack", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
           const int i = idx(k);
@@ -105,15 +112,20 @@ struct ParticleRecords {
         });
   }
 
-  // Particles first..first+count-1 from rows 0..count-1 of buf (ps already holds them).
-  static void unpack(const Particles& ps, const RecordBuffer<Space>& buf, int first, int count) {
-    const Columns c = columns_of(ps);
+  // Particles first..first+count-1 from rows 0..count-1 of buf (ps already
+  // holds them). The attributes the records left out become NaN: whatever
+  // reads one of them gives NaN, not a value left over from another particle.
+  static void unpack(const Particles& ps, const RecordBuffer<Space>& buf, int first, int count,
+                     const FieldSet* sent = nullptr) {
+    const Columns c = columns_of(ps, sent);
+    const Real nan = std::numeric_limits<Real>::quiet_NaN();
     Kokkos::parallel_for(
         "ksph::records::unpack", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
           const int i = first + k;
           c.ids[i] = detail::bits_id(buf(k, 0));
           for (int d = 0; d < Dim; ++d) c.coord[d][i] = buf(k, 1 + d);
           for (int r = 0; r < c.n_real; ++r) c.real[r][i] = static_cast<Real>(buf(k, 1 + Dim + r));
+          for (int r = 0; r < c.n_left; ++r) c.left[r][i] = nan;
         });
   }
 };

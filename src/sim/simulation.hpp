@@ -394,7 +394,8 @@ class Simulation {
     for (bool first = true;; first = false) {
       {
         auto scope = times_.time(Phase::Exchange);
-        dist_->add_ghosts(ps_, width, region);
+        const FieldSet sent = ghost_record_fields();
+        dist_->add_ghosts(ps_, width, region, &sent);
       }
       forces_.bin(ps_, box_, times_, &grid);
       dist_->locate(forces_.cells().permutation());
