@@ -5,10 +5,12 @@
 #
 #   bash perf/run_mpi.sh [REPEATS]         (default 3; needs build/openmp with MPI)
 #   bash perf/run_mpi.sh REPEATS large     issue 18's sizes: the 3D box 64^3, Sedov 50^3
+#   bash perf/run_mpi.sh REPEATS huge      and its largest: the 3D box 100^3, Sedov 100^3
 #
 # Prints a table: wall seconds of the step loop (summary.json wall_seconds),
-# the 2x1 / 1x2 ratio, the exchange phase's share on rank 0, and whether the
-# final snapshots are bitwise equal.
+# the 2x1 / 1x2 ratio, the exchange phase's share and the time inside MPI
+# calls (moving data and waiting for the other rank) on rank 0, and whether
+# the final snapshots are bitwise equal.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ksph=$root/build/openmp/ksph
@@ -31,7 +33,13 @@ if [ "${2:-}" = large ]; then
     "sedov3d_50_steps|$root/inputs/sedov_blast_3d.toml|--set initial.n=50 --set time.end=0.02"
   )
 fi
-printf "| case | particles | steps | 1x2 wall s | 2x1 wall s | 2x1 / 1x2 | exchange share (2x1) | bitwise |\n|---|---|---|---|---|---|---|---|\n"
+if [ "${2:-}" = huge ]; then
+  cases=(
+    "box3d_100|$root/inputs/uniform_box_3d.toml|--set initial.n=100 --set time.end=0.01"
+    "sedov3d_100_steps|$root/inputs/sedov_blast_3d.toml|--set initial.n=100 --set time.end=0.01"
+  )
+fi
+printf "| case | particles | steps | 1x2 wall s | 2x1 wall s | 2x1 / 1x2 | exchange share (2x1) | in MPI (2x1) | bitwise |\n|---|---|---|---|---|---|---|---|---|\n"
 for c in "${cases[@]}"; do
   IFS='|' read -r name scene args <<<"$c"
   # shellcheck disable=SC2086
@@ -47,6 +55,7 @@ def summ(kind):
 a, b = summ("1x2"), summ("2x1")
 wa = float(np.median([s["wall_seconds"] for s in a])); wb = float(np.median([s["wall_seconds"] for s in b]))
 ex = float(np.median([s["phases"]["exchange_seconds"] / s["wall_seconds"] for s in b]))
+mpi = float(np.median([s["per_rank"]["mpi_seconds"][0] / s["wall_seconds"] for s in b]))
 def final(kind):
     f = sorted(glob.glob(f"{tmp}/{name}.{kind}.1/snapshot_*.h5"))[-1]
     with h5py.File(f) as h:
@@ -54,6 +63,6 @@ def final(kind):
         return {k: g[k][:][o] for k in g}
 fa, fb = final("1x2"), final("2x1")
 same = all(np.array_equal(fa[k].view(np.uint8), fb[k].view(np.uint8)) for k in fa)
-print(f"| {name} | {a[0]['particles']} | {a[0]['steps']} | {wa:.2f} | {wb:.2f} | {wb / wa:.2f} | {100 * ex:.0f} % | {'yes' if same else 'NO'} |")
+print(f"| {name} | {a[0]['particles']} | {a[0]['steps']} | {wa:.2f} | {wb:.2f} | {wb / wa:.2f} | {100 * ex:.0f} % | {100 * mpi:.0f} % | {'yes' if same else 'NO'} |")
 PY
 done

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   std::vector<long> counts;
   c.gather(send, 3, all, counts);
   CHECK(all.size() == 3 && all[2] == 3 && counts.size() == 1 && counts[0] == 3);
+  CHECK(c.seconds_in_mpi() == 0.0);
   CHECK(std::string(ksph::comm_library()) == "none");
   CHECK(!ksph::h5::ranks_write_together());  // one process writes each snapshot
   std::printf("one-rank collectives: ok\n");

@@ -319,8 +319,9 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   if (comm.distributed()) gathered = gather_on_root(comm, s.particles());
   s.gather_step_counts();
   // several ranks: each rank's particles, step time outside the exchange, exchange time,
-  // bytes sent and received, messages sent, and ghosts per owned particle (mean over the gatherings)
-  constexpr int kPerRank = 7;
+  // bytes sent and received, messages sent, ghosts per owned particle (mean over the
+  // gatherings), and the time inside MPI calls (moving data and waiting for the other ranks)
+  constexpr int kPerRank = 8;
   std::vector<double> per_rank;
   if (const auto* dist = s.distribution()) {
     const double exchange = s.times().seconds(Phase::Exchange);
@@ -333,7 +334,8 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
                                    static_cast<double>(dist->bytes_sent()),
                                    static_cast<double>(dist->bytes_received()),
                                    static_cast<double>(dist->messages_sent()),
-                                   owned > 0 ? ghosts / owned : 0.0};
+                                   owned > 0 ? ghosts / owned : 0.0,
+                                   comm.seconds_in_mpi()};
     std::vector<long> counts;
     comm.gather(mine, kPerRank, per_rank, counts);
   }
@@ -386,6 +388,7 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     r.add("bytes_received", column[4]);
     r.add("messages_sent", column[5]);
     r.add("ghosts_per_owned", column[6]);
+    r.add("mpi_seconds", column[7]);
     r.add("work_imbalance", dist->imbalance());
     r.add("recuts", dist->recuts());
     j.add_object("per_rank", r);

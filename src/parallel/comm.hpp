@@ -40,8 +40,13 @@ class Comm {
   // Stops every rank with this exit status (no rank left waiting in a collective).
   [[noreturn]] void abort(int status) const;
 
+  // Seconds this rank spent inside the collectives so far: moving data and
+  // waiting for the other ranks (0 on one rank).
+  double seconds_in_mpi() const { return seconds_in_mpi_; }
+
   // (the implementations set these)
   int rank_ = 0, size_ = 1;
+  mutable double seconds_in_mpi_ = 0.0;
 };
 
 // Starts MPI when ksph runs under a launcher (mpirun sets its environment) and

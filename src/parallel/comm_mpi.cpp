@@ -1,6 +1,7 @@
 // The collectives of src/parallel/comm.hpp on MPI (MPI_COMM_WORLD).
 #include <mpi.h>
 
+#include <chrono>
 #include <climits>
 #include <cstdlib>
 #include <stdexcept>
@@ -11,6 +12,12 @@
 namespace ksph {
 
 namespace {
+// Adds the time until the end of its scope to `total`: the time inside MPI calls.
+struct InMpi {
+  double& total;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  ~InMpi() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+};
 bool under_launcher() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK", "MPI_LOCALNRANKS"})
     if (std::getenv(v)) return true;
@@ -58,6 +65,7 @@ Comm& Comm::world() {
 #define KSPH_ALLREDUCE(T, MT, OP)                     \
   if (size_ == 1) return v;                           \
   T out{};                                            \
+  const InMpi t{seconds_in_mpi_};                     \
   MPI_Allreduce(&v, &out, 1, MT, OP, MPI_COMM_WORLD); \
   return out;
 
@@ -69,12 +77,14 @@ long Comm::sum(long v) const { KSPH_ALLREDUCE(long, MPI_LONG, MPI_SUM) }
 
 void Comm::sum(std::vector<long>& v) const {
   if (size_ == 1 || v.empty()) return;
+  const InMpi t{seconds_in_mpi_};
   MPI_Allreduce(MPI_IN_PLACE, v.data(), as_int(static_cast<long>(v.size()), "a reduction"), MPI_LONG, MPI_SUM,
                 MPI_COMM_WORLD);
 }
 
 void Comm::sum(std::vector<double>& v) const {
   if (size_ == 1 || v.empty()) return;
+  const InMpi t{seconds_in_mpi_};
   MPI_Allreduce(MPI_IN_PLACE, v.data(), as_int(static_cast<long>(v.size()), "a reduction"), MPI_DOUBLE,
                 MPI_SUM, MPI_COMM_WORLD);
 }
@@ -82,6 +92,7 @@ void Comm::sum(std::vector<double>& v) const {
 long Comm::sum_before(long v) const {
   if (size_ == 1) return 0;
   long out = 0;
+  const InMpi t{seconds_in_mpi_};
   MPI_Exscan(&v, &out, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
   return rank_ == 0 ? 0 : out;  // MPI leaves rank 0's result undefined
 }
@@ -92,6 +103,7 @@ void Comm::exchange_counts(const std::vector<long>& to, std::vector<long>& from)
     from = to;
     return;
   }
+  const InMpi t{seconds_in_mpi_};
   MPI_Alltoall(to.data(), 1, MPI_LONG, from.data(), 1, MPI_LONG, MPI_COMM_WORLD);
 }
 
@@ -99,6 +111,7 @@ void Comm::alltoallv(const double* send, const std::vector<long>& to, double* re
                      const std::vector<long>& from) const {
   const std::vector<int> sc = int_counts(to), rc = int_counts(from);
   const std::vector<int> sd = displacements(sc), rd = displacements(rc);
+  const InMpi t{seconds_in_mpi_};
   MPI_Alltoallv(send, sc.data(), sd.data(), MPI_DOUBLE, recv, rc.data(), rd.data(), MPI_DOUBLE,
                 MPI_COMM_WORLD);
 }
@@ -106,6 +119,7 @@ void Comm::alltoallv(const double* send, const std::vector<long>& to, double* re
 void Comm::gather(const double* send, long count, std::vector<double>& recv,
                   std::vector<long>& counts) const {
   const int n = as_int(count, "a gather");
+  const InMpi t{seconds_in_mpi_};
   std::vector<int> c(size_, 0);
   MPI_Gather(&n, 1, MPI_INT, c.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
   std::vector<int> d;
@@ -122,6 +136,7 @@ void Comm::gather(const double* send, long count, std::vector<double>& recv,
 
 void Comm::broadcast(std::vector<double>& v) const {
   if (size_ == 1) return;
+  const InMpi t{seconds_in_mpi_};
   long n = static_cast<long>(v.size());
   MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD);
   v.resize(n);
