@@ -35,6 +35,21 @@ TEST(TimeBins, AlignedBinIsTheLongestStepStartingThere) {
   EXPECT_EQ(aligned_bin(1), kMaxBin);
 }
 
+TEST(TimeBins, AStepEndsWhereTheTickIsAMultipleOfItsLength) {
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 10000; ++k) {
+    // half the ticks aligned to a random bin, so both answers occur often
+    Tick t = 1 + static_cast<Tick>(rng() % static_cast<std::uint64_t>(kBlockTicks));
+    if (k % 2)
+      t = std::max<Tick>(bin_ticks(static_cast<int>(rng() % (kMaxBin + 1))), t & ~(bin_ticks(20) - 1));
+    const int b = static_cast<int>(rng() % (kMaxBin + 1));
+    ASSERT_EQ(ends_step(t, b), t % bin_ticks(b) == 0) << t << " " << b;
+  }
+  EXPECT_TRUE(ends_step(kBlockTicks, 0));
+  EXPECT_FALSE(ends_step(kBlockTicks / 2, 0));
+  EXPECT_TRUE(ends_step(1, kMaxBin));
+}
+
 TEST(TimeBins, BinForStepIsTheLongestStepNotAboveDt) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> U(-12.0, 1.0);

@@ -45,6 +45,10 @@ inline constexpr Tick kBlockTicks = Tick(1) << kMaxBin;
 
 KOKKOS_INLINE_FUNCTION Tick bin_ticks(int b) { return Tick(1) << (kMaxBin - b); }
 
+// Whether a step of bin b ends at tick t: t is a multiple of its length (a
+// power of two: a mask, not the 64-bit division a modulo costs per particle).
+KOKKOS_INLINE_FUNCTION bool ends_step(Tick t, int b) { return (t & (bin_ticks(b) - 1)) == 0; }
+
 // The smallest bin whose steps may start at tick t (0 < t <= kBlockTicks).
 KOKKOS_INLINE_FUNCTION int aligned_bin(Tick t) {
   int zeros = 0;
@@ -63,10 +67,7 @@ KOKKOS_INLINE_FUNCTION int bin_for_step(double block, double dt) {
 }
 
 // The first tick of the step in bin b that ends at (or, cut short, contains) tick `now`.
-KOKKOS_INLINE_FUNCTION Tick step_start(Tick now, int b) {
-  const Tick T = bin_ticks(b);
-  return ((now - 1) / T) * T;
-}
+KOKKOS_INLINE_FUNCTION Tick step_start(Tick now, int b) { return (now - 1) & ~(bin_ticks(b) - 1); }
 
 // The block: the shortest step doubled while it fits the longest step and the
 // time left; when less than two blocks are left, the block is all of it.
@@ -171,9 +172,7 @@ class BlockTimeline {
   struct DueAt {
     ScalarView<Space> bin;
     Tick next;
-    KOKKOS_INLINE_FUNCTION bool operator()(int i) const {
-      return next % bin_ticks(static_cast<int>(bin(i))) == 0;
-    }
+    KOKKOS_INLINE_FUNCTION bool operator()(int i) const { return ends_step(next, static_cast<int>(bin(i))); }
   };
   DueAt due_at(const ParticleSet<Dim, Space>& ps, Tick next) const {
     return {ps.scalar(Scalar::TimeBin), next};
@@ -226,7 +225,7 @@ class BlockTimeline {
           "ksph::bins::active", Kokkos::RangePolicy<Space>(0, n),
           KOKKOS_LAMBDA(int i, int& sum, bool final) {
             const int b = static_cast<int>(bin(i));
-            if (next % bin_ticks(b) != 0 && (!wakes || wake(i) <= b)) return;
+            if (!ends_step(next, b) && (!wakes || wake(i) <= b)) return;
             if (owned.extent(0) && !owned(i)) return;
             if (final) list(sum) = i;
             ++sum;
