@@ -146,6 +146,16 @@ def test_individual_steps_restart_on_other_rank_counts(tmp):
     expect(len(sent) == 2 and len(got) == 2 and sent[0] == got[1] and sent[1] == got[0] and min(sent) > 0 and
            min(per_rank.get("messages_sent", [0])) > 0 and min(per_rank.get("ghosts_per_owned", [0])) > 0,
            f"summary.json: the ranks' communication volume: {per_rank}")
+    # the time inside MPI: a part of each phase's, and the phases' part of the loop's;
+    # both ranks called MPI in the loop
+    mpi, waited = per_rank.get("mpi_seconds", []), per_rank.get("step_imbalance_seconds", [])
+    phases, in_mpi = per_rank.get("phases", {}), per_rank.get("phases_in_mpi", {})
+    expect(len(mpi) == 2 and min(mpi) > 0 and len(waited) == 2 and min(waited) >= 0 and
+           set(phases) == set(in_mpi) and "exchange_seconds" in phases and
+           all(len(phases[k]) == 2 and 0 <= in_mpi[k][r] <= phases[k][r] for k in phases for r in range(2)) and
+           all(sum(in_mpi[k][r] for k in in_mpi) <= mpi[r] + 1e-9 for r in range(2)) and
+           all(phases["exchange_seconds"][r] == per_rank["exchange_seconds"][r] for r in range(2)),
+           f"summary.json: each rank's phases and time inside MPI: {per_rank}")
     mid = restart_from_copy(runs[2], 2, 3, tmp, "restart_2_to_3")
     if mid:
         expect_same_particles(final1, os.path.join(mid, "snapshot_0004.h5"), "individual steps: 2 ranks, then 3")

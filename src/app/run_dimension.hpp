@@ -221,10 +221,20 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   auto seconds_so_far = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
+  // several ranks: each (sub)step's own work on this rank, its wall time less
+  // the time inside MPI calls (what the slowest rank's work makes the others wait)
+  std::vector<double> step_work;
+  const double mpi_at_start = comm.seconds_in_mpi();  // the set-up's calls are not the loop's
+  double work_mark = 0.0, mpi_mark = mpi_at_start;
   try {
     for (double t_out : scene.output_times) {
       if (t_out <= s.time() * (1 + 1e-14)) continue;
       s.advance_to(t_out, [&](const Simulation<Dim, K>& sm) {
+        if (comm.distributed()) {
+          const double w = seconds_so_far(), m = comm.seconds_in_mpi();
+          step_work.push_back((w - work_mark) - (m - mpi_mark));
+          work_mark = w, mpi_mark = m;
+        }
         if (sm.steps() == nan_step) inject_nan(sm.particles());
         StateFault fault = check_state(sm.particles());
         bool bad = fault.found;
@@ -313,31 +323,54 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   }
   if (root) progress.finish();
   if (root) last_good.discard();
-  const double wall = seconds_so_far();
+  const double wall = seconds_so_far(), mpi_in_loop = comm.seconds_in_mpi() - mpi_at_start;
   const Diagnostics d1 = s.diagnostics();
   std::optional<ParticleSet<Dim>> gathered;  // several ranks: every particle, on rank 0
   if (comm.distributed()) gathered = gather_on_root(comm, s.particles());
   s.gather_step_counts();
   // several ranks: each rank's particles, step time outside the exchange, exchange time,
   // bytes sent and received, messages sent, ghosts per owned particle (mean over the
-  // gatherings), and the time inside MPI calls (moving data and waiting for the other ranks)
-  constexpr int kPerRank = 8;
+  // gatherings), the time inside MPI calls (moving data and waiting for the other ranks),
+  // then each phase's seconds and, of them, the time inside MPI calls
+  constexpr int kPhases = static_cast<int>(Phase::Count);
+  constexpr int kPerRank = 8 + 2 * kPhases;
   std::vector<double> per_rank;
   if (const auto* dist = s.distribution()) {
     const double exchange = s.times().seconds(Phase::Exchange);
     const double owned = static_cast<double>(s.particles().size());
     const double ghosts =
         dist->ghost_sets() ? static_cast<double>(dist->ghost_rows()) / dist->ghost_sets() : 0.0;
-    const double mine[kPerRank] = {owned,
-                                   wall - exchange - s.times().seconds(Phase::Output),
-                                   exchange,
-                                   static_cast<double>(dist->bytes_sent()),
-                                   static_cast<double>(dist->bytes_received()),
-                                   static_cast<double>(dist->messages_sent()),
-                                   owned > 0 ? ghosts / owned : 0.0,
-                                   comm.seconds_in_mpi()};
+    double mine[kPerRank] = {owned,
+                             wall - exchange - s.times().seconds(Phase::Output),
+                             exchange,
+                             static_cast<double>(dist->bytes_sent()),
+                             static_cast<double>(dist->bytes_received()),
+                             static_cast<double>(dist->messages_sent()),
+                             owned > 0 ? ghosts / owned : 0.0,
+                             mpi_in_loop};
+    for (int p = 0; p < kPhases; ++p) {
+      mine[8 + p] = s.times().seconds(static_cast<Phase>(p));
+      mine[8 + kPhases + p] = s.times().mpi_seconds(static_cast<Phase>(p));
+    }
     std::vector<long> counts;
     comm.gather(mine, kPerRank, per_rank, counts);
+  }
+  // per rank: the sum over steps of (the slowest rank's work at the step - its own),
+  // the least it waited for the others however its messages were timed
+  std::vector<double> waited;
+  if (comm.distributed()) {
+    std::vector<double> work_all;
+    std::vector<long> counts;
+    comm.gather(step_work.data(), static_cast<long>(step_work.size()), work_all, counts);
+    const std::size_t steps = step_work.size();
+    if (root && work_all.size() == steps * comm.size()) {
+      waited.assign(comm.size(), 0.0);
+      for (std::size_t t = 0; t < steps; ++t) {
+        double slowest = 0.0;
+        for (int r = 0; r < comm.size(); ++r) slowest = std::max(slowest, work_all[r * steps + t]);
+        for (int r = 0; r < comm.size(); ++r) waited[r] += slowest - work_all[r * steps + t];
+      }
+    }
   }
   if (!root) return 0;
   const ParticleSet<Dim>& all = gathered ? *gathered : s.particles();
@@ -389,6 +422,14 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     r.add("messages_sent", column[5]);
     r.add("ghosts_per_owned", column[6]);
     r.add("mpi_seconds", column[7]);
+    r.add("step_imbalance_seconds", waited);
+    JsonObject phases, phases_mpi;  // each rank's phase times, and their time inside MPI calls
+    for (int p = 0; p < kPhases; ++p) {
+      phases.add(std::string(kPhaseNames[p]) + "_seconds", column[8 + p]);
+      phases_mpi.add(std::string(kPhaseNames[p]) + "_seconds", column[8 + kPhases + p]);
+    }
+    r.add_object("phases", phases);
+    r.add_object("phases_in_mpi", phases_mpi);
     r.add("work_imbalance", dist->imbalance());
     r.add("recuts", dist->recuts());
     j.add_object("per_rank", r);
