@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   CHECK(c.sum(2.5) == 2.5 && c.min(-1.0) == -1.0 && c.max(3.0) == 3.0 && c.sum(7L) == 7L);
   CHECK(c.any(true) && !c.any(false));
   CHECK(c.sum_before(5L) == 0);
+  std::vector<double> m{1.5, -2.0};
+  c.max(m);
+  CHECK(m.size() == 2 && m[0] == 1.5 && m[1] == -2.0);
   std::vector<long> to{3}, from;
   c.exchange_counts(to, from);
   CHECK(from.size() == 1 && from[0] == 3);

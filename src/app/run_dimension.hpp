@@ -331,11 +331,17 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
   // several ranks: each rank's particles, step time outside the exchange, exchange time,
   // bytes sent and received, messages sent, ghosts per owned particle (mean over the
   // gatherings), the time inside MPI calls (moving data and waiting for the other ranks),
-  // then each phase's seconds and, of them, the time inside MPI calls
+  // the per-step imbalance, then each phase's seconds and, of them, the time inside MPI calls
   constexpr int kPhases = static_cast<int>(Phase::Count);
-  constexpr int kPerRank = 8 + 2 * kPhases;
+  constexpr int kPerRank = 9 + 2 * kPhases;
   std::vector<double> per_rank;
   if (const auto* dist = s.distribution()) {
+    // the sum over steps of (the slowest rank's work at the step - this rank's):
+    // the least it waited for the others, however its messages were timed
+    std::vector<double> slowest(step_work);
+    comm.max(slowest);
+    double waited = 0.0;
+    for (std::size_t t = 0; t < step_work.size(); ++t) waited += slowest[t] - step_work[t];
     const double exchange = s.times().seconds(Phase::Exchange);
     const double owned = static_cast<double>(s.particles().size());
     const double ghosts =
@@ -347,30 +353,14 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
                              static_cast<double>(dist->bytes_received()),
                              static_cast<double>(dist->messages_sent()),
                              owned > 0 ? ghosts / owned : 0.0,
-                             mpi_in_loop};
+                             mpi_in_loop,
+                             waited};
     for (int p = 0; p < kPhases; ++p) {
-      mine[8 + p] = s.times().seconds(static_cast<Phase>(p));
-      mine[8 + kPhases + p] = s.times().mpi_seconds(static_cast<Phase>(p));
+      mine[9 + p] = s.times().seconds(static_cast<Phase>(p));
+      mine[9 + kPhases + p] = s.times().mpi_seconds(static_cast<Phase>(p));
     }
     std::vector<long> counts;
     comm.gather(mine, kPerRank, per_rank, counts);
-  }
-  // per rank: the sum over steps of (the slowest rank's work at the step - its own),
-  // the least it waited for the others however its messages were timed
-  std::vector<double> waited;
-  if (comm.distributed()) {
-    std::vector<double> work_all;
-    std::vector<long> counts;
-    comm.gather(step_work.data(), static_cast<long>(step_work.size()), work_all, counts);
-    const std::size_t steps = step_work.size();
-    if (root && work_all.size() == steps * comm.size()) {
-      waited.assign(comm.size(), 0.0);
-      for (std::size_t t = 0; t < steps; ++t) {
-        double slowest = 0.0;
-        for (int r = 0; r < comm.size(); ++r) slowest = std::max(slowest, work_all[r * steps + t]);
-        for (int r = 0; r < comm.size(); ++r) waited[r] += slowest - work_all[r * steps + t];
-      }
-    }
   }
   if (!root) return 0;
   const ParticleSet<Dim>& all = gathered ? *gathered : s.particles();
@@ -422,11 +412,11 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     r.add("messages_sent", column[5]);
     r.add("ghosts_per_owned", column[6]);
     r.add("mpi_seconds", column[7]);
-    r.add("step_imbalance_seconds", waited);
+    r.add("step_imbalance_seconds", column[8]);
     JsonObject phases, phases_mpi;  // each rank's phase times, and their time inside MPI calls
     for (int p = 0; p < kPhases; ++p) {
-      phases.add(std::string(kPhaseNames[p]) + "_seconds", column[8 + p]);
-      phases_mpi.add(std::string(kPhaseNames[p]) + "_seconds", column[8 + kPhases + p]);
+      phases.add(std::string(kPhaseNames[p]) + "_seconds", column[9 + p]);
+      phases_mpi.add(std::string(kPhaseNames[p]) + "_seconds", column[9 + kPhases + p]);
     }
     r.add_object("phases", phases);
     r.add_object("phases_in_mpi", phases_mpi);

@@ -24,6 +24,7 @@ class Comm {
   bool any(bool v) const { return sum(static_cast<long>(v)) > 0; }
   void sum(std::vector<long>& v) const;  // element-wise, in place
   void sum(std::vector<double>& v) const;
+  void max(std::vector<double>& v) const;  // element-wise, in place
   // The sum of v over the ranks before this one (0 on rank 0): where a rank's rows start.
   long sum_before(long v) const;
 

@@ -89,6 +89,13 @@ void Comm::sum(std::vector<double>& v) const {
                 MPI_SUM, MPI_COMM_WORLD);
 }
 
+void Comm::max(std::vector<double>& v) const {
+  if (size_ == 1 || v.empty()) return;
+  const InMpi t{seconds_in_mpi_};
+  MPI_Allreduce(MPI_IN_PLACE, v.data(), as_int(static_cast<long>(v.size()), "a reduction"), MPI_DOUBLE,
+                MPI_MAX, MPI_COMM_WORLD);
+}
+
 long Comm::sum_before(long v) const {
   if (size_ == 1) return 0;
   long out = 0;

@@ -16,6 +16,7 @@ double Comm::max(double v) const { return v; }
 long Comm::sum(long v) const { return v; }
 void Comm::sum(std::vector<long>&) const {}
 void Comm::sum(std::vector<double>&) const {}
+void Comm::max(std::vector<double>&) const {}
 long Comm::sum_before(long) const { return 0; }
 void Comm::exchange_counts(const std::vector<long>& to, std::vector<long>& from) const { from = to; }
 void Comm::alltoallv(const double* send, const std::vector<long>& to, double* recv,
