@@ -187,7 +187,8 @@ class Distribution {
       send.insert(send.end(), to[r].begin(), to[r].end());
     }
     RecordBuffer<Space> arrived;
-    const int got = exchange(ps, send, rows_to, arrived, migrated_rows_);
+    const int got = exchange(ps, detail::to_device<Space>(send, "ksph::dist::pack"),
+                             static_cast<int>(send.size()), rows_to, arrived, migrated_rows_);
     compact(ps, stay);
     const int kept = static_cast<int>(ps.size());
     ps.resize(kept + got);
@@ -288,10 +289,10 @@ class Distribution {
       send_.insert(send_.end(), to[r].begin(), to[r].end());
     }
     RecordBuffer<Space> arrived;
-    n_ghost_ = exchange(ps, send_, rows_to_, arrived, rows_from_, sent);
+    send_idx_ = detail::to_device<Space>(send_, "ksph::dist::send");  // packed here, refreshed later
+    n_ghost_ = exchange(ps, send_idx_, static_cast<int>(send_.size()), rows_to_, arrived, rows_from_, sent);
     ps.resize(n_own_ + n_ghost_);
     if (n_ghost_) Records::unpack(ps, arrived, n_own_, n_ghost_, sent);
-    send_idx_ = detail::to_device<Space>(send_, "ksph::dist::send");
     has_ghosts_ = true;
     located_ = false;
     ghost_rows_ += n_ghost_;
@@ -416,19 +417,16 @@ class Distribution {
                            std::max(1, n));
   }
 
-  // Particles idx (rows_to[r] for rank r, in rank order) as records (of the
+  // Particles idx(0..count-1) (rows_to[r] for rank r, in rank order) as records (of the
   // attributes in sent; null: all) -> the records other ranks sent here (returns how many).
-  int exchange(const Particles& ps, const std::vector<int>& idx, const std::vector<long>& rows_to,
+  int exchange(const Particles& ps, const IndexView<Space>& idx, int count, const std::vector<long>& rows_to,
                RecordBuffer<Space>& in, std::vector<long>& rows_from, const FieldSet* sent = nullptr) {
     comm_.exchange_counts(rows_to, rows_from);
     long got = 0;
     for (long c : rows_from) got += c;
     const int cols = Records::columns(ps, sent);
-    const RecordBuffer<Space> out =
-        buffer(out_store_, static_cast<long>(idx.size()), cols, "ksph::dist::out");
-    if (!idx.empty())
-      Records::pack(ps, detail::to_device<Space>(idx, "ksph::dist::pack"), static_cast<int>(idx.size()), out,
-                    sent);
+    const RecordBuffer<Space> out = buffer(out_store_, count, cols, "ksph::dist::out");
+    if (count > 0) Records::pack(ps, idx, count, out, sent);
     in = buffer(in_store_, got, cols, "ksph::dist::in");
     transfer(out, rows_to, in, rows_from, cols);
     return static_cast<int>(got);
