@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "neighbors/far_reach.hpp"
 #include "neighbors/neighbor_loop.hpp"
 #include "neighbors/reach.hpp"
 #include "test_support.hpp"
@@ -201,14 +202,18 @@ struct RadiusOf {
   KOKKOS_INLINE_FUNCTION double operator()(int i) const { return r(i); }
 };
 
-// The reach at each particle is at least the radius of every particle whose sphere holds it.
+// The reach at each particle is at least the radius of every particle whose sphere holds it,
+// and far_reach finds the largest such radius exactly: the CPU shapes' walk over
+// the reach map's cells and the GPU shape's sweep of every candidate, bit for bit.
 // spread: R spans e^spread; wide spreads (many cells) take the cube, narrow ones the ball.
 template <int D>
 void check_reach(double spread) {
   using S = Kokkos::DefaultHostExecutionSpace;
-  for (bool periodic : {false, true}) {
+  for (int kind : {0, 1, 2}) {  // open, periodic, walls
+    const bool periodic = kind == 1;
     Box<D> box;
-    for (int d = 0; d < D; ++d) box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = periodic;
+    for (int d = 0; d < D; ++d)
+      box.lo[d] = 0, box.extent[d] = 1, box.periodic[d] = periodic, box.wall[d] = kind == 2;
     std::array<double, D> hi;
     hi.fill(1.0);
     const std::size_t n = 800;
@@ -227,6 +232,10 @@ void check_reach(double spread) {
     ReachMap<D, S> reach;
     reach.build(cells, RadiusOf{rs});
     auto x = to_host(ps.position());
+    ScalarView<S> walked("walked", padded(n)), swept("swept", padded(n));
+    const auto all = ActiveSet<S>::all(static_cast<int>(n));
+    far_reach<LoopShape::Windows>(cells, ps.position(), rs, 1.0, reach, all, walked);
+    far_reach<LoopShape::TeamWindows>(cells, ps.position(), rs, 1.0, reach, all, swept);
     double tightest = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
       double xi[D];
@@ -241,8 +250,12 @@ void check_reach(double spread) {
         }
         if (r2 < rs(j) * rs(j)) need = std::max(need, static_cast<double>(rs(j)));
       }
+      need = std::max(need, static_cast<double>(rs(k)));  // its own sphere holds it
       const double got = reach.lookup()(xi);
       ASSERT_GE(got, need) << "particle " << k;
+      ASSERT_GE(walked(k), need) << "particle " << k;
+      ASSERT_LE(walked(k), need * (1.0 + (sizeof(Real) == 8 ? 1e-12 : 3e-6))) << "particle " << k;
+      ASSERT_EQ(walked(k), swept(k)) << "particle " << k;
       tightest = std::max(tightest, need / got);
     }
     EXPECT_GT(tightest, 0.5) << "the bound is not vacuous";

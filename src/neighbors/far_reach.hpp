@@ -7,13 +7,24 @@
 // loose where R grows across a cell or two: on a 3D Sedov blast the dense
 // shell beside the hot centre searched out to the centre's support, 12.6
 // candidates per force neighbour against 3.5 for the density. One cheap
-// gather over the reach map's windows finds the radius per particle (a max of
-// R_j over the j with r < R_j, no pair arithmetic; about a tenth of a force
-// pair per candidate), and the force pass then sweeps just that sphere. (A
-// scalar walk that skips the chunks of slots that cannot raise the maximum
-// read far fewer slots but measured slower than this vector sweep.)
+// pass finds the radius per particle (a max of R_j over the j with r < R_j,
+// no pair arithmetic), and the force pass then sweeps just that sphere. On a
+// GPU the pass sweeps every candidate within the bound; on CPUs it walks the
+// reach map's coarse cells and sweeps only those whose largest radius could
+// raise the maximum (detail::ReachWalk: 0.95x the wall of a Sedov 3D run
+// against the sweep, which read every candidate within the bound. A walk that
+// skipped chunks of slots by their own maxima measured slower than the sweep.)
+#include <stdexcept>
+
 #include "neighbors/neighbor_loop.hpp"
 #include "neighbors/reach.hpp"
+
+#if defined(KSPH_OMP_SIMD) && !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__)
+#define KSPH_PRAGMA(x) _Pragma(#x)
+#define KSPH_SIMD_MAX(v) KSPH_PRAGMA(omp simd reduction(max : v))
+#else
+#define KSPH_SIMD_MAX(v)
+#endif
 
 namespace ksph {
 
@@ -47,21 +58,151 @@ struct FarReachEval {
     sum[0] = Real(0);
     mx[0] = r2 < Rj * Rj ? Rj : Kokkos::reduction_identity<Real>::max();
   }
+  static constexpr Real pad = Real(1) + Real(sizeof(Real) == sizeof(double) ? 2e-15 : 1e-6);  // ~8 ulp
   KOKKOS_INLINE_FUNCTION void finish(int i, const I& iv, const SumsOf<FarReachEval>& acc) const {
-    constexpr Real pad = Real(1) + Real(sizeof(Real) == sizeof(double) ? 2e-15 : 1e-6);  // ~8 ulp
     out(i) = (acc.max[0] > iv.R ? acc.max[0] : iv.R) * pad;
   }
 };
 
+namespace detail {
+
+// One particle's far radius by a walk over the reach map's coarse cells
+// within its bound: a cell is swept only when its largest radius M(C) exceeds
+// both the distance to the cell and the largest R_j found so far, so next to
+// a blast's hot centre the dense gas's own cells are skipped and only the few
+// cells of large-h particles are read (a sweep of the whole bound read them
+// all: 18 % of a Sedov 3D run). The pair test is the sweep's (FarReachEval::pair
+// under its mask), so the radius is the same bit for bit; a maximum does not
+// depend on the order in which the cells are visited.
+template <int Dim>
+struct ReachWalk {
+  const CellGrid<Dim>& g;
+  const int* nc;
+  const double* cell_max;
+  const double* row_max;
+  const int* offsets;
+  const Coord* const* xp;
+  const Real* h;
+  Real scale, R2;
+  double bound2, eps;
+  double cw[Dim];  // coarse cell widths
+  AxisImage im[Dim][3];
+  int nim[Dim];
+  double shift[Dim], sign[Dim];
+  Real best;
+
+  // the gap between a point and [a, a + w] along one axis
+  static double gap(double centre, double a, double w) {
+    return centre < a ? a - centre : (centre > a + w ? centre - (a + w) : 0.0);
+  }
+  template <int D>
+  void walk(double perp2, int rest) {
+    if constexpr (D == 0) {
+      const double rm = row_max[rest];  // no cell of the row holds a larger radius
+      if (!(rm > best) || !(rm * rm > perp2)) return;
+      const double half = math::sqrt(math::min(rm * rm, bound2) - perp2) + eps;
+      const int xs = g.x_split;
+      for (int t = 0; t < nim[0]; ++t) {
+        const AxisImage& m = im[0][t];
+        shift[0] = m.add, sign[0] = m.sign;
+        const double centre = m.sign < 0.0 ? m.add : -m.add;
+        const int a = math::max(m.c0 / xs, static_cast<int>(math::floor((centre - half - g.lo[0]) / cw[0])));
+        const int b = math::min(m.c1 / xs, static_cast<int>(math::floor((centre + half - g.lo[0]) / cw[0])));
+        for (int cx = a; cx <= b; ++cx) {
+          const double M = cell_max[rest * nc[0] + cx];
+          if (!(M > best)) continue;
+          const double gx = math::max(0.0, gap(centre, g.lo[0] + cx * cw[0], cw[0]) - eps);
+          if (!(M * M > perp2 + gx * gx)) continue;
+          const int first = rest * g.n[0] + cx * xs;
+          sweep(offsets[first], offsets[first + xs]);
+        }
+      }
+    } else {
+      for (int t = 0; t < nim[D]; ++t) {
+        const AxisImage& m = im[D][t];
+        shift[D] = m.add, sign[D] = m.sign;
+        const double centre = m.sign < 0.0 ? m.add : -m.add;
+        for (int c = m.c0; c <= m.c1; ++c) {
+          const double gd = math::max(0.0, gap(centre, g.lo[D] + c * cw[D], cw[D]) - eps);
+          const double p2 = perp2 + gd * gd;
+          if (p2 >= bound2) continue;
+          walk<D - 1>(p2, rest * g.n[D] + c);
+        }
+      }
+    }
+  }
+  void sweep(int b, int e) {
+    const Real* hp = h;
+    const Real sc = scale, r2max = R2;
+    double sh[Dim], sg[Dim];
+    const Coord* lx[Dim];
+    for (int d = 0; d < Dim; ++d) sh[d] = shift[d], sg[d] = sign[d], lx[d] = xp[d];
+    Real mx = best;
+    KSPH_SIMD_MAX(mx)
+    for (int j = b; j < e; ++j) {
+      Real r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const Real dx = static_cast<Real>(sh[d] + sg[d] * lx[d][j]);
+        r2 += dx * dx;
+      }
+      const Real Rj = sc * hp[j];
+      const Real c = r2 < r2max && r2 < Rj * Rj ? Rj : Real(0);
+      mx = c > mx ? c : mx;
+    }
+    best = mx;
+  }
+};
+
+}  // namespace detail
+
 // The far radius of the particles in `active` (the others keep their value),
 // with j's radius scale * h_j. Particles in cell order; `reach` built for scale * h.
+// CPU shapes walk the reach map's cells (detail::ReachWalk); a GPU's teams sweep
+// every candidate within the bound.
 template <LoopShape Shape, int Dim, class Space>
 void far_reach(const CellList<Dim, Space>& cells, const CoordView<Dim, Space>& x, const ScalarView<Space>& h,
                double scale, const ReachMap<Dim, Space>& reach, const ActiveSet<Space>& active,
                const ScalarView<Space>& out) {
   const FarReachEval<Dim, Space> ev{x, h, static_cast<Real>(scale), reach.lookup(), out};
   static_assert(Shape == LoopShape::TeamWindows || is_host_space<Space>, "a CPU shape on a host space");
-  for_each_neighbor<Shape>("ksph::far_reach", cells, x, ev, active);
+  if constexpr (Shape == LoopShape::TeamWindows) {
+    for_each_neighbor<Shape>("ksph::far_reach", cells, x, ev, active);
+  } else {
+    if (!cells.reordered()) throw std::logic_error("ksph::far_reach: particles not in cell order");
+    const auto L = reach.lookup();
+    const auto offsets = cells.offsets();
+    const CellGrid<Dim> g = L.g;
+    using Policy = Kokkos::RangePolicy<Space, Kokkos::Schedule<Kokkos::Dynamic>>;
+    Kokkos::parallel_for("ksph::far_reach", Policy(0, active.count, Kokkos::ChunkSize(16)), [=](int k) {
+      const int i = active(k);
+      const auto iv = ev.load_i(i);
+      double xi[Dim];
+      for (int d = 0; d < Dim; ++d) xi[d] = x(i, d);
+      const Coord* xp[Dim];
+      for (int d = 0; d < Dim; ++d) xp[d] = &x(0, d);
+      detail::ReachWalk<Dim> w{g,
+                               L.nc,
+                               L.cell_max.data(),
+                               L.row_max.data(),
+                               offsets.data(),
+                               xp,
+                               h.data(),
+                               ev.scale,
+                               static_cast<Real>(iv.search * iv.search)};  // R2 as the sweep's mask
+      w.bound2 = iv.search * iv.search;
+      w.eps = 1e-12 * (g.width + iv.search);
+      for (int d = 0; d < Dim; ++d) w.cw[d] = (d == 0 ? g.x_split : 1) / g.inv_cell[d];
+      w.best = iv.R;
+      if (iv.search > iv.R) {
+        for (int d = 0; d < Dim; ++d) {
+          w.nim[d] = detail::axis_images(g, d, xi[d], iv.search + w.eps, w.im[d]);
+          for (int t = 0; t < w.nim[d]; ++t) w.im[d][t].add += xi[d];  // the shift x_i + add
+        }
+        w.template walk<Dim - 1>(0.0, 0);
+      }
+      out(i) = w.best * FarReachEval<Dim, Space>::pad;
+    });
+  }
 }
 
 // The radius a half shell over all n particles needs (neighbors/shape_half_shell.hpp):

@@ -33,6 +33,8 @@ class ReachMap {
     CellGrid<Dim> g;
     int nc[Dim];
     Values reach;
+    Values cell_max;  // the largest radius in each coarse cell (x_split fine cells along x)
+    Values row_max;   // and in each row of coarse cells along x
     KOKKOS_INLINE_FUNCTION int cell(const double (&x)[Dim]) const {
       int idx = 0;
       for (int d = Dim - 1; d >= 0; --d) {
@@ -65,6 +67,7 @@ class ReachMap {
     lookup_.g = g;
     for (int d = 0; d < Dim; ++d) lookup_.nc[d] = nc[d];
     lookup_.reach = reach_;
+    lookup_.cell_max = cell_max_;
     auto M = cell_max_, reach = reach_;
     const auto offsets = cells.offsets();
     const int xs = g.x_split;
@@ -82,6 +85,7 @@ class ReachMap {
           lmax = level > lmax ? level : lmax;
         },
         Kokkos::Max<int>(max_level));
+    row_max(total / nc[0], nc[0]);
     if (max_level <= kBallCells) {
       push_ball(g, nc, width);
       return;
@@ -126,6 +130,19 @@ class ReachMap {
   const Lookup& lookup() const { return lookup_; }
 
   static constexpr int kBallCells = 6;
+
+  // The largest radius in each row of coarse cells along x (public for nvcc).
+  void row_max(int rows, int per_row) {
+    if (static_cast<int>(row_max_.extent(0)) < rows) row_max_ = Values("ksph::reach::row_max", rows);
+    lookup_.row_max = row_max_;
+    auto M = cell_max_, R = row_max_;
+    Kokkos::parallel_for(
+        "ksph::reach::row_max", Kokkos::RangePolicy<Space>(0, rows), KOKKOS_LAMBDA(int r) {
+          double m = 0.0;
+          for (int c = r * per_row; c < (r + 1) * per_row; ++c) m = math::max(m, M(c));
+          R(r) = m;
+        });
+  }
 
   // reach(C) = max M(C') over the cells C' whose distance from C is below M(C'):
   // each C' pushes its M into the cells of its own ball (ceil(M(C') / width)
@@ -191,7 +208,7 @@ class ReachMap {
   }
 
  private:
-  Values cell_max_, a_, b_, reach_;
+  Values cell_max_, row_max_, a_, b_, reach_;
   Lookup lookup_{};
 };
 
