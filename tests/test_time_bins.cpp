@@ -90,17 +90,19 @@ template <class C>
 class ActiveSetOfBins : public ::testing::Test {};
 TYPED_TEST_SUITE(ActiveSetOfBins, AllConfigs, ConfigName);
 
-// Random particles in a periodic box, random h and bins; at a tick where some
-// bins end a step, the active set must be exactly the due particles and every
-// particle within the support of a due particle whose bin exceeds its own by
-// more than the limiter's gap (1, 2, 3: step ratios 2, 4, 8); with the limiter
-// off, the due ones only.
-TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
-  constexpr int D = TypeParam::dim;
-  using S = typename TypeParam::space;
+// Random particles, random h; at a tick where some bins end a step, the active
+// set must be exactly the due particles and every particle within the support
+// of a due particle whose bin exceeds its own by more than the limiter's gap
+// (1, 2, 3: step ratios 2, 4, 8); with the limiter off, the due ones only.
+// Random bins in a periodic box, or bins rising along x (fronts: most due
+// particles have no one to wake, and the wake pass skips their windows by the
+// chunks' smallest bins) in a box with walls (mirror images across them).
+template <int D, class S>
+void check_active_set(bool front) {
   const int n = D == 1 ? 300 : 600;
   Box<D> box;
-  for (int d = 0; d < D; ++d) box.lo[d] = 0.0, box.extent[d] = 1.0, box.periodic[d] = true;
+  for (int d = 0; d < D; ++d)
+    box.lo[d] = 0.0, box.extent[d] = 1.0, box.periodic[d] = !front, box.wall[d] = front;
   std::array<double, D> lo{}, hi{};
   hi.fill(1.0);
   const auto pts = random_points<D>(n, lo, hi, 11);
@@ -110,7 +112,8 @@ TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
   const double base = D == 1 ? 0.01 : (D == 2 ? 0.03 : 0.07);
   for (int i = 0; i < n; ++i) {
     h[i] = base * (0.5 + std::uniform_real_distribution<double>(0.0, 1.0)(rng));
-    bin[i] = static_cast<int>(rng() % 9);
+    // a front: bins rising along x by one per 0.6 of a mean support (then back to 0)
+    bin[i] = front ? static_cast<int>(pts[i][0] / (1.2 * base)) % 9 : static_cast<int>(rng() % 9);
   }
   const Tick next = 3 * bin_ticks(6);  // bins 6, 7, 8 end a step here
   const double R = 2.0;                // the kernel's support in units of h
@@ -142,7 +145,7 @@ TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
         double r2 = 0;
         for (int d = 0; d < D; ++d) {
           double dx = pts[i][d] - pts[j][d];
-          dx -= std::round(dx);
+          if (!front) dx -= std::round(dx);  // walls: a mirror image is never nearer
           r2 += dx * dx;
         }
         if (r2 < R * R * h[i] * h[i]) wake = std::max(wake, bin[i] - gap);
@@ -156,7 +159,7 @@ TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
   std::size_t woken_before = 0;
   for (int gap : {3, 2, 1, 0}) {
     const std::set<ParticleId> woken = gap > 0 ? woken_by(gap) : std::set<ParticleId>{};
-    if (gap > 0) {
+    if (gap > 0 && (!front || gap == 1)) {
       EXPECT_GT(woken.size(), woken_before) << "a smaller ratio wakes more (gap " << gap << ")";
       woken_before = woken.size();
     }
@@ -171,6 +174,13 @@ TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
     EXPECT_EQ(got, want) << "limiter gap " << gap;
     EXPECT_EQ(tl.counts().woken, static_cast<long>(woken.size())) << "limiter gap " << gap;
   }
+}
+
+TYPED_TEST(ActiveSetOfBins, MatchesBruteForce) {
+  check_active_set<TypeParam::dim, typename TypeParam::space>(false);
+}
+TYPED_TEST(ActiveSetOfBins, MatchesBruteForceAtAFrontWithWalls) {
+  check_active_set<TypeParam::dim, typename TypeParam::space>(true);
 }
 
 }  // namespace
