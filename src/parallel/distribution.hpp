@@ -59,11 +59,6 @@ IndexView<Space> to_device(const std::vector<int>& v, const char* name) {
   return d;
 }
 template <class Space>
-void invert_permutation(const IndexView<Space>& perm, int n, const IndexView<Space>& where) {
-  Kokkos::parallel_for(
-      "ksph::dist::where", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int s) { where(perm(s)) = s; });
-}
-template <class Space>
 void map_through(const IndexView<Space>& where, const IndexView<Space>& in, int first, int count,
                  const IndexView<Space>& out) {
   const bool listed = in.extent(0) > 0;
@@ -71,36 +66,28 @@ void map_through(const IndexView<Space>& where, const IndexView<Space>& in, int 
       "ksph::dist::map", Kokkos::RangePolicy<Space>(0, count),
       KOKKOS_LAMBDA(int k) { out(k) = where(listed ? in(k) : first + k); });
 }
-// slots s < n with keep(perm(s)) (perm(s) < n_own), ascending, then the others ascending
+// After a reorder (perm(s): the particle slot s held before; the first n_own
+// were owned), in one scan: where(i), the slot particle i went to; flag(s), 1 for
+// an owned particle; before(s), the owned ones in slots 0..s-1 (n + 1 entries);
+// order, the owned slots ascending, then the ghosts' ascending.
 template <class Space>
-void flag_owned(const IndexView<Space>& perm, int n, int n_own, const IndexView<Space>& flag) {
-  Kokkos::parallel_for(
-      "ksph::dist::flag_owned", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(int s) { flag(s) = perm(s) < n_own ? 1 : 0; });
-}
-template <class Space>
-void count_before(const IndexView<Space>& flag, int n, const IndexView<Space>& before) {
+void locate_slots(const IndexView<Space>& perm, int n, int n_own, const IndexView<Space>& where,
+                  const IndexView<Space>& flag, const IndexView<Space>& before,
+                  const IndexView<Space>& order) {
   Kokkos::parallel_scan(
-      "ksph::dist::count_before", Kokkos::RangePolicy<Space>(0, n + 1),
-      KOKKOS_LAMBDA(int s, int& sum, bool final) {
-        if (final) before(s) = sum;
-        if (s < n) sum += flag(s);
+      "ksph::dist::locate", Kokkos::RangePolicy<Space>(0, n + 1),
+      KOKKOS_LAMBDA(int s, int& owned, bool final) {
+        const bool own = s < n && perm(s) < n_own;
+        if (final) {
+          before(s) = owned;
+          if (s < n) {
+            where(perm(s)) = s;
+            flag(s) = own ? 1 : 0;
+            order(own ? owned : n_own + (s - owned)) = s;
+          }
+        }
+        owned += own ? 1 : 0;
       });
-}
-template <class Space>
-int split_owned(const IndexView<Space>& perm, int n, int n_own, const IndexView<Space>& order) {
-  int owned = 0;
-  Kokkos::parallel_reduce(
-      "ksph::dist::count_owned", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(int s, int& c) { c += perm(s) < n_own; }, owned);
-  Kokkos::parallel_scan(
-      "ksph::dist::split_owned", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(int s, int& before, bool final) {
-        const bool own = perm(s) < n_own;
-        if (final) order(own ? before : owned + (s - before)) = s;
-        before += own;
-      });
-  return owned;
 }
 // Positions and reach of the particles i < n with due(i), as rows (x, reach) on the host.
 template <int Dim, class Space, class Due, class Reach>
@@ -306,14 +293,11 @@ class Distribution {
     grow(owned_slots_, n, "ksph::dist::owned");
     grow(send_slots_, static_cast<int>(send_.size()), "ksph::dist::send_slots");
     grow(ghost_slots_, n_ghost_, "ksph::dist::ghost_slots");
-    detail::invert_permutation<Space>(perm, n, where_);
+    grow(owned_flag_, n, "ksph::dist::owned_flag");
+    grow(owned_before_, n + 1, "ksph::dist::owned_before");
+    detail::locate_slots<Space>(perm, n, n_own_, where_, owned_flag_, owned_before_, owned_slots_);
     detail::map_through<Space>(where_, send_idx_, 0, static_cast<int>(send_.size()), send_slots_);
     detail::map_through<Space>(where_, IndexView<Space>(), n_own_, n_ghost_, ghost_slots_);
-    detail::split_owned<Space>(perm, n, n_own_, owned_slots_);
-    grow(owned_flag_, n, "ksph::dist::owned_flag");
-    detail::flag_owned<Space>(perm, n, n_own_, owned_flag_);
-    grow(owned_before_, n + 1, "ksph::dist::owned_before");
-    detail::count_before<Space>(owned_flag_, n, owned_before_);
     located_ = true;
   }
   // slot -> 1 where this rank owns the particle, 0 for a ghost (after locate()).
