@@ -236,6 +236,16 @@ void check_reach(double spread) {
     const auto all = ActiveSet<S>::all(static_cast<int>(n));
     far_reach<LoopShape::Windows>(cells, ps.position(), rs, 1.0, reach, all, walked);
     far_reach<LoopShape::TeamWindows>(cells, ps.position(), rs, 1.0, reach, all, swept);
+    // the half shell's radius, of the j ahead only: the walk against the sweep of those windows
+    ScalarView<S> ahead_walked("ahead_walked", padded(n)), ahead_swept("ahead_swept", padded(n));
+    far_reach_ahead(cells, ps.position(), rs, 1.0, reach, static_cast<int>(n), ahead_walked);
+    {
+      using Eval = FarReachEval<D, S>;
+      const Eval ev{ps.position(), rs, Real(1), reach.lookup(), ahead_swept};
+      detail::run_host_ahead("sweep_ahead", detail::LoopData<D, S, Eval>(cells, ps.position(), ev), ev,
+                             static_cast<int>(n));
+    }
+    int narrower = 0;
     double tightest = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
       double xi[D];
@@ -256,9 +266,14 @@ void check_reach(double spread) {
       ASSERT_GE(walked(k), need) << "particle " << k;
       ASSERT_LE(walked(k), need * (1.0 + (sizeof(Real) == 8 ? 1e-12 : 3e-6))) << "particle " << k;
       ASSERT_EQ(walked(k), swept(k)) << "particle " << k;
+      ASSERT_EQ(ahead_walked(k), ahead_swept(k)) << "particle " << k << ", box kind " << kind;
+      ASSERT_LE(ahead_walked(k), walked(k)) << "particle " << k;
+      ASSERT_GE(ahead_walked(k), rs(k)) << "particle " << k;
+      narrower += ahead_walked(k) < walked(k);
       tightest = std::max(tightest, need / got);
     }
     EXPECT_GT(tightest, 0.5) << "the bound is not vacuous";
+    EXPECT_GT(narrower, 0) << "the half shell's radius leaves out the j behind";
   }
 }
 

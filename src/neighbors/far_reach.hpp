@@ -15,6 +15,7 @@
 // against the sweep, which read every candidate within the bound. A walk that
 // skipped chunks of slots by their own maxima measured slower than the sweep.)
 #include <stdexcept>
+#include <string>
 
 #include "neighbors/neighbor_loop.hpp"
 #include "neighbors/reach.hpp"
@@ -67,13 +68,14 @@ struct FarReachEval {
 namespace detail {
 
 // One particle's far radius by a walk over the reach map's coarse cells
-// within its bound: a cell is swept only when its largest radius M(C) exceeds
-// both the distance to the cell and the largest R_j found so far, so next to
-// a blast's hot centre the dense gas's own cells are skipped and only the few
-// cells of large-h particles are read (a sweep of the whole bound read them
-// all: 18 % of a Sedov 3D run). The pair test is the sweep's (FarReachEval::pair
-// under its mask), so the radius is the same bit for bit; a maximum does not
-// depend on the order in which the cells are visited.
+// within its bound: a row of cells, then a cell, is swept only when its
+// largest radius M exceeds both the distance to it and the largest R_j found
+// so far, so next to a blast's hot centre the dense gas's own cells are
+// skipped and only the few cells of large-h particles are read (a sweep of
+// the whole bound read them all: 18 % of a Sedov 3D run). The pair test is
+// the sweep's (FarReachEval::pair under its mask), so the radius is the same
+// bit for bit; a maximum does not depend on the order of the cells.
+// ahead: only the j the half shell pairs with i from i's side (half_shell_begin's order).
 template <int Dim>
 struct ReachWalk {
   const CellGrid<Dim>& g;
@@ -83,9 +85,11 @@ struct ReachWalk {
   const int* offsets;
   const Coord* const* xp;
   const Real* h;
-  Real scale, R2;
+  Real scale, R2;  // R2: the sweep's mask, the bound squared
   double bound2, eps;
-  double cw[Dim];  // coarse cell widths
+  bool ahead, walls;  // walls: on any axis (mirror images)
+  int i, ci[Dim];     // the particle, its cell (ahead)
+  double cw[Dim];     // coarse cell widths
   AxisImage im[Dim][3];
   int nim[Dim];
   double shift[Dim], sign[Dim];
@@ -95,8 +99,9 @@ struct ReachWalk {
   static double gap(double centre, double a, double w) {
     return centre < a ? a - centre : (centre > a + w ? centre - (a + w) : 0.0);
   }
+  // order: +1 the cells lie ahead of i, -1 behind, 0 not decided yet (i's own rows); mirror: bits so far
   template <int D>
-  void walk(double perp2, int rest) {
+  void walk(double perp2, int rest, int order, int mirror) {
     if constexpr (D == 0) {
       const double rm = row_max[rest];  // no cell of the row holds a larger radius
       if (!(rm > best) || !(rm * rm > perp2)) return;
@@ -104,6 +109,9 @@ struct ReachWalk {
       const int xs = g.x_split;
       for (int t = 0; t < nim[0]; ++t) {
         const AxisImage& m = im[0][t];
+        const bool all = !ahead || (mirror | m.mirror);  // a mirror window is swept whole
+        const int o = order != 0 ? order : (m.wrap > 0 ? 1 : (m.wrap < 0 ? -1 : 0));
+        if (!all && o < 0) continue;
         shift[0] = m.add, sign[0] = m.sign;
         const double centre = m.sign < 0.0 ? m.add : -m.add;
         const int a = math::max(m.c0 / xs, static_cast<int>(math::floor((centre - half - g.lo[0]) / cw[0])));
@@ -114,19 +122,27 @@ struct ReachWalk {
           const double gx = math::max(0.0, gap(centre, g.lo[0] + cx * cw[0], cw[0]) - eps);
           if (!(M * M > perp2 + gx * gx)) continue;
           const int first = rest * g.n[0] + cx * xs;
-          sweep(offsets[first], offsets[first + xs]);
+          const int begin = offsets[first], end = offsets[first + xs];
+          sweep(!all && o == 0 ? math::max(begin, i + 1) : begin, end);
         }
       }
     } else {
       for (int t = 0; t < nim[D]; ++t) {
         const AxisImage& m = im[D][t];
+        const int mir = mirror | m.mirror;
         shift[D] = m.add, sign[D] = m.sign;
         const double centre = m.sign < 0.0 ? m.add : -m.add;
         for (int c = m.c0; c <= m.c1; ++c) {
+          int o = order;
+          if (ahead && !mir && o == 0) {
+            const int img = c + m.wrap * g.n[D];
+            o = img > ci[D] ? 1 : (img < ci[D] ? -1 : 0);
+            if (o < 0 && !walls) continue;  // (with walls an axis below may still mirror these cells)
+          }
           const double gd = math::max(0.0, gap(centre, g.lo[D] + c * cw[D], cw[D]) - eps);
           const double p2 = perp2 + gd * gd;
           if (p2 >= bound2) continue;
-          walk<D - 1>(p2, rest * g.n[D] + c);
+          walk<D - 1>(p2, rest * g.n[D] + c, o, mir);
         }
       }
     }
@@ -153,6 +169,56 @@ struct ReachWalk {
   }
 };
 
+// The far radius of particles which(0 .. count-1) by ReachWalk, on a host space.
+template <int Dim, class Space>
+void walk_far_reach(const char* name, const CellList<Dim, Space>& cells, const CoordView<Dim, Space>& x,
+                    const ScalarView<Space>& h, double scale, const ReachMap<Dim, Space>& reach,
+                    const ActiveSet<Space>& which, bool ahead, const ScalarView<Space>& out) {
+  static_assert(is_host_space<Space>, "the walk runs on host spaces");
+  if (which.count == 0) return;
+  if (!cells.reordered()) throw std::logic_error(std::string(name) + ": particles not in cell order");
+  const FarReachEval<Dim, Space> ev{x, h, static_cast<Real>(scale), reach.lookup(), out};
+  const auto L = reach.lookup();
+  const auto offsets = cells.offsets();
+  const CellGrid<Dim> g = L.g;
+  using Policy = Kokkos::RangePolicy<Space, Kokkos::Schedule<Kokkos::Dynamic>>;
+  Kokkos::parallel_for(name, Policy(0, which.count, Kokkos::ChunkSize(16)), [=](int k) {
+    const int i = which(k);
+    const auto iv = ev.load_i(i);
+    double xi[Dim];
+    const Coord* xp[Dim];
+    for (int d = 0; d < Dim; ++d) xi[d] = x(i, d), xp[d] = &x(0, d);
+    ReachWalk<Dim> w{g,
+                     L.nc,
+                     L.cell_max.data(),
+                     L.row_max.data(),
+                     offsets.data(),
+                     xp,
+                     h.data(),
+                     ev.scale,
+                     static_cast<Real>(iv.search * iv.search)};
+    w.bound2 = iv.search * iv.search;
+    w.eps = 1e-12 * (g.width + iv.search);
+    w.ahead = ahead;
+    w.walls = false;
+    for (int d = 0; d < Dim; ++d) w.walls = w.walls || g.wall[d];
+    w.i = i;
+    for (int d = 0; d < Dim; ++d) {
+      w.cw[d] = (d == 0 ? g.x_split : 1) / g.inv_cell[d];
+      w.ci[d] = g.coord(xi[d], d);
+    }
+    w.best = iv.R;
+    if (iv.search > iv.R) {
+      for (int d = 0; d < Dim; ++d) {
+        w.nim[d] = axis_images(g, d, xi[d], iv.search + w.eps, w.im[d]);
+        for (int t = 0; t < w.nim[d]; ++t) w.im[d][t].add += xi[d];  // the shift x_i + add
+      }
+      w.template walk<Dim - 1>(0.0, 0, 0, 0);
+    }
+    out(i) = w.best * FarReachEval<Dim, Space>::pad;
+  });
+}
+
 }  // namespace detail
 
 // The far radius of the particles in `active` (the others keep their value),
@@ -163,45 +229,12 @@ template <LoopShape Shape, int Dim, class Space>
 void far_reach(const CellList<Dim, Space>& cells, const CoordView<Dim, Space>& x, const ScalarView<Space>& h,
                double scale, const ReachMap<Dim, Space>& reach, const ActiveSet<Space>& active,
                const ScalarView<Space>& out) {
-  const FarReachEval<Dim, Space> ev{x, h, static_cast<Real>(scale), reach.lookup(), out};
   static_assert(Shape == LoopShape::TeamWindows || is_host_space<Space>, "a CPU shape on a host space");
   if constexpr (Shape == LoopShape::TeamWindows) {
+    const FarReachEval<Dim, Space> ev{x, h, static_cast<Real>(scale), reach.lookup(), out};
     for_each_neighbor<Shape>("ksph::far_reach", cells, x, ev, active);
   } else {
-    if (!cells.reordered()) throw std::logic_error("ksph::far_reach: particles not in cell order");
-    const auto L = reach.lookup();
-    const auto offsets = cells.offsets();
-    const CellGrid<Dim> g = L.g;
-    using Policy = Kokkos::RangePolicy<Space, Kokkos::Schedule<Kokkos::Dynamic>>;
-    Kokkos::parallel_for("ksph::far_reach", Policy(0, active.count, Kokkos::ChunkSize(16)), [=](int k) {
-      const int i = active(k);
-      const auto iv = ev.load_i(i);
-      double xi[Dim];
-      for (int d = 0; d < Dim; ++d) xi[d] = x(i, d);
-      const Coord* xp[Dim];
-      for (int d = 0; d < Dim; ++d) xp[d] = &x(0, d);
-      detail::ReachWalk<Dim> w{g,
-                               L.nc,
-                               L.cell_max.data(),
-                               L.row_max.data(),
-                               offsets.data(),
-                               xp,
-                               h.data(),
-                               ev.scale,
-                               static_cast<Real>(iv.search * iv.search)};  // R2 as the sweep's mask
-      w.bound2 = iv.search * iv.search;
-      w.eps = 1e-12 * (g.width + iv.search);
-      for (int d = 0; d < Dim; ++d) w.cw[d] = (d == 0 ? g.x_split : 1) / g.inv_cell[d];
-      w.best = iv.R;
-      if (iv.search > iv.R) {
-        for (int d = 0; d < Dim; ++d) {
-          w.nim[d] = detail::axis_images(g, d, xi[d], iv.search + w.eps, w.im[d]);
-          for (int t = 0; t < w.nim[d]; ++t) w.im[d][t].add += xi[d];  // the shift x_i + add
-        }
-        w.template walk<Dim - 1>(0.0, 0);
-      }
-      out(i) = w.best * FarReachEval<Dim, Space>::pad;
-    });
+    detail::walk_far_reach("ksph::far_reach", cells, x, h, scale, reach, active, false, out);
   }
 }
 
@@ -215,11 +248,8 @@ void far_reach_ahead(const CellList<Dim, Space>& cells, const CoordView<Dim, Spa
                      const ScalarView<Space>& h, double scale, const ReachMap<Dim, Space>& reach, int n,
                      const ScalarView<Space>& out) {
   static_assert(is_host_space<Space>, "the half shell runs on host spaces only");
-  using Eval = FarReachEval<Dim, Space>;
-  const Eval ev{x, h, static_cast<Real>(scale), reach.lookup(), out};
-  if (n == 0) return;
-  if (!cells.reordered()) throw std::logic_error("ksph::far_reach_ahead: particles not in cell order");
-  detail::run_host_ahead("ksph::far_reach_ahead", detail::LoopData<Dim, Space, Eval>(cells, x, ev), ev, n);
+  detail::walk_far_reach("ksph::far_reach_ahead", cells, x, h, scale, reach, ActiveSet<Space>::all(n), true,
+                         out);
 }
 
 }  // namespace ksph

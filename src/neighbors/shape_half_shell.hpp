@@ -82,8 +82,9 @@ inline int half_shell_begin(const int (&ci)[Dim], int i, const CellGrid<Dim>& g,
 
 // A gather over what the half shell sweeps from each particle: every mirror
 // window, and of the others the slots ahead of it (half_shell_begin). A pass
-// whose result only the half shell reads (the force's search radius:
-// neighbors/far_reach.hpp) needs no more than that.
+// whose result only the half shell reads (the force's search radius) needs no
+// more than that. (neighbors/far_reach.hpp walks cells instead; the tests check
+// its walk against this sweep.)
 template <int Dim, class Space, class Eval>
 void run_host_ahead(const std::string& name, const LoopData<Dim, Space, Eval>& L, const Eval& ev, int n) {
   using Policy = Kokkos::RangePolicy<Space, Kokkos::Schedule<Kokkos::Dynamic>>;
