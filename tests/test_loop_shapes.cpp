@@ -53,9 +53,9 @@ struct ProbeEval {
 // The same sums by brute force on the host: minimum image on periodic axes, the
 // particle and its reflections in both walls on wall axes.
 template <int Dim>
-std::vector<std::array<double, ProbeEval<Dim, Kokkos::Serial>::NS + 2>> brute_probe(
+std::vector<std::array<double, ProbeEval<Dim, Kokkos::DefaultHostExecutionSpace>::NS + 2>> brute_probe(
     const Points<Dim>& p, const std::vector<double>& R, const Box<Dim>& box) {
-  constexpr int NS = ProbeEval<Dim, Kokkos::Serial>::NS;
+  constexpr int NS = ProbeEval<Dim, Kokkos::DefaultHostExecutionSpace>::NS;
   const double lowest = -std::numeric_limits<double>::max();
   std::vector<std::array<double, NS + 2>> out(p.size());
   int images = 1;
