@@ -93,14 +93,19 @@ inline KindMethod kind_method(const std::string& kind, double gamma, int dim) {
     m.options.conductivity_switch = ConductivitySwitch::Sphenix;
     m.options.cfl = 0.4;
     m.options.step_ratio = 2;
-    m.keys = {"physics.kernel = \"cubic\"", "physics.eta = 1.1272",
-              "physics.conductivity.switch = \"sphenix\"", "physics.cfl = 0.4",
-              "physics.time_step_limiter_ratio = 2"};
+    m.options.h_tolerance = 1e-3;
+    m.keys = {"physics.kernel = \"cubic\"",
+              "physics.eta = 1.1272",
+              "physics.conductivity.switch = \"sphenix\"",
+              "physics.cfl = 0.4",
+              "physics.time_step_limiter_ratio = 2",
+              "physics.h_tolerance = 1e-3"};
     m.why =
         "the cubic spline at SWIFT's 48 neighbours with the SPHENIX conductivity switch in blasts (at equal "
         "wall time 0.77-0.85x the Sedov error of Wendland C4 at 113 neighbours), with CFL 0.4 and "
         "neighbours' steps within 2x: the error and wall time of CFL 0.3 within 4x, with 1.1-9x less "
-        "energy drift";
+        "energy drift; h solved to 1e-3 (1.75 density passes per step instead of 1.94: 0.94-0.955x the "
+        "wall, the same L1 to 0.2 %)";
   }
   return m;
 }
