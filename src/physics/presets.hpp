@@ -104,8 +104,8 @@ inline KindMethod kind_method(const std::string& kind, double gamma, int dim) {
         "the cubic spline at SWIFT's 48 neighbours with the SPHENIX conductivity switch in blasts (at equal "
         "wall time 0.77-0.85x the Sedov error of Wendland C4 at 113 neighbours), with CFL 0.4 and "
         "neighbours' steps within 2x: the error and wall time of CFL 0.3 within 4x, with 1.1-9x less "
-        "energy drift; h solved to 1e-3 (1.75 density passes per step instead of 1.94: 0.94-0.955x the "
-        "wall, the same L1 to 0.2 %)";
+        "energy drift; h solved to 1e-3 (1.76 density passes per step instead of 1.94: 0.945x the wall at "
+        "48^3 and 64^3, the same L1 to 0.2 %)";
   }
   return m;
 }
