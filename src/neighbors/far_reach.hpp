@@ -181,6 +181,9 @@ void walk_far_reach(const char* name, const CellList<Dim, Space>& cells, const C
   const auto L = reach.lookup();
   const auto offsets = cells.offsets();
   const CellGrid<Dim> g = L.g;
+  bool walls = false;  // on any axis (mirror images)
+  double cw[Dim];      // coarse cell widths
+  for (int d = 0; d < Dim; ++d) walls = walls || g.wall[d], cw[d] = (d == 0 ? g.x_split : 1) / g.inv_cell[d];
   using Policy = Kokkos::RangePolicy<Space, Kokkos::Schedule<Kokkos::Dynamic>>;
   Kokkos::parallel_for(name, Policy(0, which.count, Kokkos::ChunkSize(16)), [=](int k) {
     const int i = which(k);
@@ -200,13 +203,9 @@ void walk_far_reach(const char* name, const CellList<Dim, Space>& cells, const C
     w.bound2 = iv.search * iv.search;
     w.eps = 1e-12 * (g.width + iv.search);
     w.ahead = ahead;
-    w.walls = false;
-    for (int d = 0; d < Dim; ++d) w.walls = w.walls || g.wall[d];
+    w.walls = walls;
     w.i = i;
-    for (int d = 0; d < Dim; ++d) {
-      w.cw[d] = (d == 0 ? g.x_split : 1) / g.inv_cell[d];
-      w.ci[d] = g.coord(xi[d], d);
-    }
+    for (int d = 0; d < Dim; ++d) w.cw[d] = cw[d], w.ci[d] = g.coord(xi[d], d);
     w.best = iv.R;
     if (iv.search > iv.R) {
       for (int d = 0; d < Dim; ++d) {
