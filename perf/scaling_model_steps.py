@@ -33,10 +33,10 @@ cut's own rule). A ghost costs a, and on a substep with at least half the
 particles due (the force pass then runs the half shell over every particle)
 also its share of that pass at the due fraction. X = 5 exchanges and C = 6
 collectives per substep. A substep takes the slowest rank's t_r (every phase
-ends in an exchange). W is one width for the run (the largest support + a
-typical one: parallel/ghost_sync.hpp); the last column gives each receiving
-domain cell its own width (the largest support in or reaching into it),
-which ksph does not do yet.
+ends in an exchange). Each receiving domain cell has its own width W_c, the
+largest support in or reaching into it + a typical one (parallel/ghost_sync.hpp,
+since 2026-12-23); the last column gives the one run-wide width ksph used
+before (the largest support anywhere + a typical one).
 
 The check: the two-rank run's wall time and bytes against the
 model's for the same run.
@@ -145,7 +145,7 @@ class Blast:
         return out
 
 
-def block_cost(blast, N, R, b_update, force_share, woken, args, per_cell=False):
+def block_cost(blast, N, R, b_update, force_share, woken, args, per_cell=True):
     """Seconds per block on one rank and on R (and the slowest rank's compute,
     owned and ghosts), for N particles."""
     bits = domain_bits(R)
@@ -247,7 +247,7 @@ def main():
           f"(woken {woken:.2f} per due) in {wall1:.2f} s: b = {b_update:.3g} s per update, a = 0.09 b, "
           f"the force pass {force_share:.2f} of it")
 
-    def over_run(N, R, per_cell=False):
+    def over_run(N, R, per_cell=True):
         """block_cost's sums over the run: each snapshot's blocks stand for the
         interval before it."""
         costs = [block_cost(bl, N, R, b_update, force_share, woken, a, per_cell) for bl in blasts]
@@ -273,13 +273,13 @@ def main():
               f"{np.mean(pr['ghosts_per_owned']):.2f}")
     print(f"\n## Predictions (latency {a.latency:.1e} s, bandwidth {a.bandwidth:.1e} B/s)\n")
     print("| N | ranks | particles per rank | efficiency | compute only | owned work only (the cut's balance) | "
-          "efficiency, halo width per cell |\n|---|---|---|---|---|---|---|")
+          "efficiency, one run-wide halo width (before) |\n|---|---|---|---|---|---|---|")
     curves = {}
     for N in (100 ** 3, 256 ** 3):
         for R in (2, 8, 64, 512, 4096):
             if N / R < 2000:
                 continue
-            o, c = over_run(N, R), over_run(N, R, per_cell=True)
+            o, c = over_run(N, R), over_run(N, R, per_cell=False)
             eff, comp, bal = (o["t1"] / (R * o[key]) for key in ("tR", "compute", "balance"))
             cell = c["t1"] / (R * c["tR"])
             curves.setdefault(N, []).append((R, eff, comp, bal, cell))
@@ -292,7 +292,7 @@ def main():
                 side = round(N ** (1 / 3))
                 ax.semilogx(R, eff, "o-", color=colour, label=f"Sedov {side}^3, individual steps")
                 ax.semilogx(R, bal, "s:", color=colour, label=f"Sedov {side}^3, owned work only (the cut's balance)")
-                ax.semilogx(R, cell, "^--", color=colour, label=f"Sedov {side}^3, halo width per domain cell")
+                ax.semilogx(R, cell, "^--", color=colour, label=f"Sedov {side}^3, one run-wide halo width (before)")
 
         save_efficiency_figure(a.png, f"ksph individual steps on a blast: latency {a.latency:.0e} s, "
                                f"{a.bandwidth:.0e} B/s", "strong-scaling efficiency (model)", draw)

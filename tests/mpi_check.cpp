@@ -236,7 +236,7 @@ int pair_census(const std::string& out) {
   dist.keep_owned(ps);
   const double width =
       1.1 * K::radius * hmax + force_cell_grid<3, K>(b, hmax, ic.size()).width;  // as a force evaluation
-  dist.add_ghosts(ps, width);
+  dist.add_ghosts(ps, std::vector<double>(dist.map().cells(), width));  // one width: the model's uniform box
   host(ps, x, h);
   count(x, h, static_cast<std::size_t>(dist.owned_count()), mine);
   const long oo = comm.sum(mine[0]), og = comm.sum(mine[1]), gg = comm.sum(mine[2]);
@@ -363,6 +363,24 @@ int run_case(const std::string& name, const std::string& out) {
     auto ic = make_uniform_box<1>(b, 400, 1.0, 0.1, Placement::Lattice, 0.0, 1, 1.2);
     for (std::size_t i = 0; i < ic.size(); ++i) ic.v[i] = {-0.5 * std::sin(2 * M_PI * (ic.x[i][0] - 0.25))};
     return run<1, CubicSpline<1>>(ic, o, 300, out, Cuts::Recut);
+  }
+  // a contact at x = 7/128 between dense gas and gas 19x sparser, at equal pressure and with
+  // equal counts, so two ranks' cut falls on it: the sparse side's supports reach far into
+  // domain cells of the other rank whose own supports are short (per-cell halo widths must
+  // take the supports reaching into a cell, not only its own)
+  if (name == "contact1d") {
+    Box<1> b;
+    b.lo = {0.0}, b.extent = {1.0}, b.wall = {true};
+    InitialConditions<1> ic{b};
+    const int n = 400;
+    const double x_c = 7.0 / 128.0, dense = x_c / n, sparse = (1.0 - x_c) / n, m = 1e-4;
+    for (int i = 0; i < 2 * n; ++i) {
+      const bool left = i < n;
+      const double dx = left ? dense : sparse;
+      const double x = left ? (i + 0.5) * dense : x_c + (i - n + 0.5) * sparse;
+      ic.add({x}, {0.05 * std::sin(40.0 * x)}, m, m / dx, 1.0, 1.2 * dx);
+    }
+    return run<1, CubicSpline<1>>(ic, o, 40, out);
   }
   if (name == "clump1d") {  // every particle in one domain cell: the other ranks hold none
     Box<1> b;

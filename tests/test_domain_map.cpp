@@ -99,7 +99,7 @@ TEST(DomainMap, OnlyTheRegionsCellsTakeGhosts) {
   DomainMap<2, Kokkos::DefaultHostExecutionSpace> map(unit_box(true, true), 2);
   map.cut(std::vector<double>(map.cells(), 1.0));
   const double width = 0.1;
-  map.set_halo_width(width, 0);
+  map.set_halo_widths(std::vector<double>(map.cells(), width), 0);
   const auto& whole = map.halo();
   const std::vector<char> all(map.cells(), 1), none(map.cells(), 0);
   const auto as_all = whole.narrowed(all), as_none = whole.narrowed(none);
@@ -137,4 +137,79 @@ TEST(DomainMap, OnlyTheRegionsCellsTakeGhosts) {
   }
   EXPECT_GT(sent, 0);
   EXPECT_GT(checked, sent);
+}
+
+TEST(DomainMap, EachCellsSupportIsTheLargestReachingIt) {
+  for (bool periodic : {true, false}) {
+    const DomainMap<2, Kokkos::DefaultHostExecutionSpace> map(unit_box(periodic, true), 2);
+    const int n = map.grid().n;
+    const double w = 1.0 / n;
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    int raised = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      // a few cells with a wide support (a hot centre), the rest narrow or empty
+      std::vector<double> s(map.cells(), 0.0);
+      for (int c = 0; c < map.cells(); ++c) s[c] = unit(rng) < 0.2 ? 0.0 : 0.3 * w * unit(rng);
+      for (int k = 0; k < 3; ++k) s[static_cast<int>(unit(rng) * map.cells())] = 3.0 * w * unit(rng);
+      const auto out = map.supports_reaching(s);
+      for (int c = 0; c < map.cells(); ++c) {
+        double expect = 0.0;
+        for (int q = 0; q < map.cells(); ++q) {
+          // per axis, the gap between the boxes of q and c (nearest image on a periodic axis)
+          bool reaches = true;
+          for (int d = 0; d < 2; ++d) {
+            const int a = d ? c / n : c % n, b = d ? q / n : q % n;
+            int m = std::abs(a - b);
+            if (d == 1 || periodic) m = std::min(m, n - m);
+            reaches = reaches && std::max(0, m - 1) * w <= s[q];
+          }
+          if (reaches && s[q] > 0.0) expect = std::max(expect, s[q]);
+        }
+        ASSERT_EQ(out[c], expect) << "cell " << c << " trial " << trial << " periodic " << periodic;
+        EXPECT_GE(out[c], s[c]);
+        raised += out[c] > s[c];
+      }
+    }
+    EXPECT_GT(raised, 0) << "wide supports raise their neighbours' cells";
+  }
+}
+
+TEST(DomainMap, APointGoesWhereOneOfTheRanksCellsOwnWidthsReachesIt) {
+  for (bool periodic : {true, false}) {
+    DomainMap<2, Kokkos::DefaultHostExecutionSpace> map(unit_box(periodic, periodic), 2);
+    map.cut(std::vector<double>(map.cells(), 1.0));
+    const int n = map.grid().n;
+    const double w = 1.0 / n;
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<double> widths(map.cells());
+    for (double& v : widths) v = unit(rng) < 0.1 ? 0.25 : 0.01 + 0.05 * unit(rng);
+    map.set_halo_widths(widths, 0);
+    const auto& halo = map.halo();
+    const DomainGrid<2> g = map.grid();
+    int sent = 0, checked = 0, by_own_width = 0;
+    for (int trial = 0; trial < 4000; ++trial) {
+      double x[2] = {unit(rng), unit(rng)};
+      const int c = g.cell(x);
+      if (map.owners()[c] != 0) continue;
+      bool expect = false, within_narrowest = false;
+      for (int q = 0; q < map.cells(); ++q) {
+        if (map.owners()[q] != 1) continue;
+        const double gx = gap(x[0], q % n, w, n, periodic), gy = gap(x[1], q / n, w, n, periodic);
+        expect = expect || (gx <= widths[q] && gy <= widths[q]);
+        within_narrowest = within_narrowest || (gx <= 0.01 && gy <= 0.01);
+      }
+      bool goes = false;
+      for (int k = halo.offsets[c]; k < halo.offsets[c + 1]; ++k)
+        goes = goes || (halo.targets[k].rank == 1 && halo.within(halo.targets[k], x));
+      ASSERT_EQ(goes, expect) << "point (" << x[0] << ", " << x[1] << ") periodic " << periodic;
+      ++checked;
+      sent += goes;
+      by_own_width += goes && !within_narrowest;
+    }
+    EXPECT_GT(sent, 0);
+    EXPECT_GT(checked, sent);
+    EXPECT_GT(by_own_width, 0) << "some points go only because a cell's own width is wider";
+  }
 }

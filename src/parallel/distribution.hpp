@@ -242,17 +242,41 @@ class Distribution {
     return region;
   }
 
-  // Ghosts: every owned particle within `width` (per axis) of another rank's
-  // domain cells goes there; they arrive after the owned ones. With a region,
-  // only of the region's cells (and `rings` widths around them): the other
+  // Per domain cell, over every rank: the largest support(i) (a device
+  // functor) of the particles of `of` (owned ones) in it.
+  template <class Support>
+  std::vector<double> largest_support(const Particles& ps, const ActiveSet<Space>& of,
+                                      const Support& support) const {
+    Kokkos::View<double*, Space> most("ksph::dist::support", map_.cells());
+    const auto x = ps.position();
+    const auto g = map_.grid();
+    Kokkos::parallel_for(
+        "ksph::dist::cell_support", Kokkos::RangePolicy<Space>(0, of.count), KOKKOS_LAMBDA(int k) {
+          const int i = of(k);
+          double p[Dim];
+          for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
+          const double s = support(i);
+          auto& m = most(g.cell(p));
+          if (s > m) Kokkos::atomic_fetch_max(&m, s);  // max: the same whatever the order
+        });
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), most);
+    std::vector<double> per_cell(h.data(), h.data() + map_.cells());
+    comm_.max(per_cell);
+    return per_cell;
+  }
+
+  // Ghosts: every owned particle within widths[c] (per axis) of another rank's
+  // domain cell c goes there; they arrive after the owned ones. With a region,
+  // only of the region's cells (and `rings` largest widths around them): the other
   // cells hold no active particle, and what their particles compute is not used.
   // sent: the attributes a ghost carries (null: all; the others arrive NaN).
-  void add_ghosts(Particles& ps, double width, const ActiveRegion* region = nullptr,
+  void add_ghosts(Particles& ps, const std::vector<double>& widths, const ActiveRegion* region = nullptr,
                   const FieldSet* sent = nullptr) {
     n_own_ = static_cast<int>(ps.size());
-    map_.set_halo_width(width, comm_.rank());
+    map_.set_halo_widths(widths, comm_.rank());
     HaloLists<Dim> narrow;
     if (region) {
+      const double width = map_.halo().width;
       narrow = map_.halo().narrowed(region->rings ? map_.dilated(region->cells, region->rings * width)
                                                   : region->cells);
       halo_boxes_left_out_ += static_cast<long>(map_.halo().box_cells.size() - narrow.box_cells.size());

@@ -2,12 +2,16 @@
 // Which rank owns which part of the box: a fixed grid of domain cells (2^b per
 // axis) ordered along a Morton curve and cut into contiguous pieces of equal
 // work (parallel/work_model.hpp), so each rank holds a compact region and a
-// cut moves only a few cells. Also, per domain cell, the other ranks whose cells lie within a
-// halo width W of it (per axis, minimum image on periodic axes) and those
-// cells' boxes: a particle within W of one of them is sent there as a ghost.
+// cut moves only a few cells. Also, per domain cell, the other ranks whose cells lie within
+// the halo (per axis, minimum image on periodic axes) and those cells' boxes:
+// a particle within W_c of such a cell c is sent there as a ghost. Each cell
+// has its own halo width W_c, from the largest support in it or reaching into
+// it (DomainMap::supports_reaching): a blast's hot centre widens the halo of
+// the cells near it, not of every cell.
 // Under individual steps a region of cells (where particles may be active at a
 // substep) can narrow that to the boxes of the region's cells.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -36,7 +40,7 @@ struct DomainGrid {
 };
 
 // For each domain cell a rank owns, the other ranks that may take some of its
-// particles as ghosts and their nearby cells' boxes (DomainMap::set_halo_width).
+// particles as ghosts and their nearby cells' boxes (DomainMap::set_halo_widths).
 template <int Dim>
 struct HaloLists {
   struct Target {
@@ -46,16 +50,18 @@ struct HaloLists {
   std::vector<Target> targets;
   std::vector<double> boxes;   // per box: lo[Dim], hi[Dim]
   std::vector<int> box_cells;  // per box: its domain cell
-  double width = -1.0;
+  std::vector<double> widths;  // per domain cell: its halo width
+  double width = -1.0;         // the largest of them (the lists reach that far)
 
   // A point is within the halo of target t when it lies within the width of
-  // one of its boxes along every axis: the rank's particles search at most that
-  // far per axis (their support and the one cell a window may reach past it),
-  // so every particle of every window they sweep is there, as on one rank.
+  // one of its boxes' cells along every axis: the cell's particles search at
+  // most that far per axis (their support and the one cell a window may reach
+  // past it), so every particle of every window they sweep is there, as on one rank.
   bool within(const Target& t, const double (&x)[Dim]) const {
     for (int b = t.first; b < t.last; ++b) {
       const double* lo = &boxes[2 * Dim * b];
       const double* hi = lo + Dim;
+      const double width = widths[box_cells[b]];
       bool near = true;
       for (int d = 0; d < Dim && near; ++d) near = x[d] >= lo[d] - width && x[d] <= hi[d] + width;
       if (near) return true;
@@ -66,6 +72,7 @@ struct HaloLists {
   HaloLists narrowed(const std::vector<char>& region) const {
     HaloLists out;
     out.width = width;
+    out.widths = widths;
     out.offsets.assign(offsets.size(), 0);
     for (std::size_t c = 0; c + 1 < offsets.size(); ++c) {
       for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
@@ -140,12 +147,59 @@ class DomainMap {
     return load;
   }
 
+  // For each domain cell c, the largest of support[c'] over the cells c' whose
+  // particles reach c (c' itself and every cell within support[c'] of it along
+  // every axis): support holds each cell's largest support, over every rank.
+  // A particle in c then finds every neighbour within that of it, its own and
+  // those whose support holds it (force pairs count within either support).
+  std::vector<double> supports_reaching(const std::vector<double>& support) const {
+    // A box of 2k + 1 cells per axis is one pass of 2k + 1 cells along each
+    // axis in turn; sources are grouped by their k (few: supports span a few cells).
+    const int n = grid_.n;
+    using Reach = std::array<int, Dim>;
+    std::vector<Reach> reach(cells_);
+    std::vector<Reach> levels;
+    for (int c = 0; c < cells_; ++c) {
+      if (!(support[c] > 0.0)) continue;
+      for (int d = 0; d < Dim; ++d)  // the cell's particles reach k cells out along d
+        reach[c][d] = static_cast<int>(std::min<double>(n, std::floor(support[c] * grid_.inv_width[d]) + 1));
+      if (std::find(levels.begin(), levels.end(), reach[c]) == levels.end()) levels.push_back(reach[c]);
+    }
+    std::vector<double> out(cells_, 0.0), a(cells_), b(cells_);
+    for (const Reach& k : levels) {
+      for (int c = 0; c < cells_; ++c) a[c] = support[c] > 0.0 && reach[c] == k ? support[c] : 0.0;
+      int stride = 1;
+      for (int d = 0; d < Dim; ++d, stride *= n) {
+        const bool wrap = box_.periodic[d], whole = wrap && 2 * k[d] + 1 >= n;
+        const int lo = whole ? 0 : -k[d], hi = whole ? n - 1 : k[d];  // offsets; the whole axis once
+        for (int c = 0; c < cells_; ++c) {
+          const int i = (c / stride) % n;
+          double m = 0.0;
+          for (int o = lo; o <= hi; ++o) {
+            int j = whole ? o : i + o;
+            if (wrap)
+              j = (j % n + n) % n;
+            else if (j < 0 || j >= n)
+              continue;
+            m = std::max(m, a[c + (j - i) * stride]);
+          }
+          b[c] = m;
+        }
+        std::swap(a, b);
+      }
+      for (int c = 0; c < cells_; ++c) out[c] = std::max(out[c], a[c]);
+    }
+    return out;
+  }
+
   // For each domain cell that rank `me` owns, the other ranks with a cell
-  // within width w of it along every axis, and those cells' boxes (in the
-  // frame of the cell: periodic images placed beside it, open beyond a wall,
-  // where clamped particles sit). The lists are rebuilt only when the cut or
-  // the cells within reach change (w changes at every evaluation, they rarely).
-  void set_halo_width(double w, int me) {
+  // within its halo width (widths: per domain cell) along every axis, and those
+  // cells' boxes (in the frame of the cell: periodic images placed beside it,
+  // open beyond a wall, where clamped particles sit). The lists reach the
+  // largest width and are rebuilt only when the cut or the cells within that
+  // reach change (the widths change at every evaluation, the lists rarely).
+  void set_halo_widths(const std::vector<double>& widths, int me) {
+    const double w = *std::max_element(widths.begin(), widths.end());
     double cw[Dim];
     int reach[Dim];
     for (int d = 0; d < Dim; ++d) {
@@ -153,6 +207,7 @@ class DomainMap {
       reach[d] = std::min(grid_.n, static_cast<int>(std::floor(w / cw[d])) + 1);
     }
     halo_.width = w;
+    halo_.widths = widths;
     if (halo_valid_ && me == halo_rank_ && std::equal(reach, reach + Dim, halo_reach_)) return;
     halo_valid_ = true;
     halo_rank_ = me;
@@ -212,7 +267,7 @@ class DomainMap {
     }
   }
 
-  // The halo lists of the last set_halo_width.
+  // The halo lists of the last set_halo_widths.
   const HaloLists<Dim>& halo() const { return halo_; }
 
   // Flags in `region` (cells() entries) every domain cell within r of x along

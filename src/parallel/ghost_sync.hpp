@@ -10,7 +10,8 @@
 // (The SPHENIX switch's alpha_D changes after the force pass only: the ghosts
 // of the next evaluation carry it.)
 // After the density pass it also checks that no owned particle's support, at
-// any iterate of h, outgrew the halo (then the caller widens it and evaluates again).
+// any iterate of h, outgrew its domain cell's halo or a halo it reaches into
+// (then the caller widens them and evaluates again).
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -38,21 +39,50 @@ inline FieldSet ghost_record_fields() {
   return f;
 }
 
+// Per domain cell: the halo width its particles need, from each cell's largest
+// support (over every rank): the largest support in the cell or reaching into
+// it (DomainMap::supports_reaching) times `slack`, plus the one cell a
+// neighbour window may reach past the support.
+template <int Dim, class Space>
+std::vector<double> halo_widths(const Distribution<Dim, Space>& dist, const std::vector<double>& support,
+                                double slack, double cell_width) {
+  std::vector<double> w = dist.map().supports_reaching(support);
+  for (double& v : w) v = slack * v + cell_width;
+  return w;
+}
+
+// A support: `radius` times the larger of h and the largest h the last density solve searched with.
+template <class Space>
+struct SweptSupport {
+  ScalarView<Space> h, swept;
+  double radius;
+  KOKKOS_INLINE_FUNCTION double operator()(int i) const {
+    return radius * math::max(static_cast<double>(h(i)), static_cast<double>(swept(i)));
+  }
+};
+
 template <int Dim, class Space>
 struct GhostSync {
   Distribution<Dim, Space>* dist;
-  double support;     // kernel radius in units of h
-  double halo_width;  // the width the ghosts were gathered for
-  double cell_width;  // the cell grid's width (a neighbour window spans up to one more)
-  double* needed;     // out: the width the density pass's h needs
-  bool over_all;      // the half shell over every particle: decided from every rank's counts
+  double support;                     // kernel radius in units of h
+  const std::vector<double>* before;  // per domain cell: the largest support when the ghosts were gathered
+  const std::vector<double>* halo;    // and the width they were gathered for
+  double cell_width;                  // the cell grid's width (a neighbour window spans up to one more)
+  std::vector<double>* needed;        // out: per domain cell, the width the density pass's h needs
+  bool over_all;                      // the half shell over every particle: decided from every rank's counts
 
   static constexpr bool distributed = true;
-  bool density_done(const ParticleSet<Dim, Space>& ps, const DensityReport& report) const {
-    const double hmax = DensitySolver<Dim, Space>::largest_h(ps, dist->owned());
-    // every iterate's search, not only the final h's (the ghosts of a window must be whole)
-    *needed = support * dist->comm().max(std::max(hmax, report.h_swept)) + cell_width;
-    if (*needed > halo_width) return false;
+  // solved: the particles whose h the pass solved (the others kept theirs);
+  // swept: each one's largest h searched (every iterate's search, not only the
+  // final h's: the ghosts of a window must be whole)
+  bool density_done(const ParticleSet<Dim, Space>& ps, const ActiveSet<Space>& solved,
+                    const ScalarView<Space>& swept) const {
+    std::vector<double> most = dist->largest_support(
+        ps, solved, SweptSupport<Space>{ps.scalar(Scalar::SmoothingLength), swept, support});
+    for (std::size_t c = 0; c < most.size(); ++c) most[c] = std::max(most[c], (*before)[c]);
+    *needed = halo_widths(*dist, most, 1.0, cell_width);
+    for (std::size_t c = 0; c < needed->size(); ++c)
+      if ((*needed)[c] > (*halo)[c]) return false;
     refresh_if(ps, {Scalar::Density, Scalar::SmoothingLength, Scalar::Omega, Scalar::DivV, Scalar::CurlV,
                     Scalar::NeighborCount});
     return true;

@@ -141,7 +141,6 @@ struct DensityReport {
   int unconverged = 0;       // still iterating after the iteration limit
   int pinned = 0;            // stopped at the largest h the box allows
   long particle_visits = 0;  // sum over iterations of the particles visited
-  double h_swept = 0.0;      // the largest h a sweep searched with (when tracked)
 };
 
 // Solves for density and h on a binned, reordered particle set.
@@ -188,8 +187,13 @@ class DensitySolver {
                                                    static_cast<Real>(tol),
                                                    adaptive};
     DensityReport rep;
+    if (track_swept_h_) {
+      if (swept_.extent(0) < ps.size()) swept_ = ScalarView<Space>("ksph::density::swept", n);
+      Kokkos::deep_copy(Kokkos::subview(swept_, std::make_pair(0, n)),
+                        Kokkos::subview(ps.scalar(Scalar::SmoothingLength), std::make_pair(0, n)));
+    }
     for (int it = 0; it < (adaptive ? max_iter : 1); ++it) {
-      if (track_swept_h_) rep.h_swept = std::max(rep.h_swept, largest_h(ps, active));
+      if (track_swept_h_) note_swept_h(ps, active);
       for_each_neighbor<Shape>("ksph::density", cells, ps.position(), ev, active);
       ++rep.iterations;
       rep.particle_visits += active.count;
@@ -206,19 +210,22 @@ class DensitySolver {
     return rep;
   }
 
-  // Report the largest h of every sweep, not only the converged one (several
-  // ranks: an iterate may search wider than the final h, and the halo must hold it).
+  // Keep each particle's largest h of every sweep, not only the converged one
+  // (several ranks: an iterate may search wider than the final h, and the halo must hold it).
   void track_swept_h(bool on) { track_swept_h_ = on; }
+  // Per particle (when tracked): the largest h the last solve searched with (its
+  // h at the start for a particle it did not solve); the final h may be larger.
+  const ScalarView<Space>& swept_h() const { return swept_; }
 
-  // The largest h among the active particles (public for nvcc).
-  static double largest_h(const ParticleSet<Dim, Space>& ps, const ActiveSet<Space>& active) {
+  // (public for nvcc)
+  void note_swept_h(const ParticleSet<Dim, Space>& ps, const ActiveSet<Space>& active) {
     const auto h = ps.scalar(Scalar::SmoothingLength);
-    double m = 0.0;
-    Kokkos::parallel_reduce(
-        "ksph::density::largest_h", Kokkos::RangePolicy<Space>(0, active.count),
-        KOKKOS_LAMBDA(int k, double& v) { v = math::max(v, static_cast<double>(h(active(k)))); },
-        Kokkos::Max<double>(m));
-    return m;
+    const auto swept = swept_;
+    Kokkos::parallel_for(
+        "ksph::density::swept", Kokkos::RangePolicy<Space>(0, active.count), KOKKOS_LAMBDA(int k) {
+          const int i = active(k);
+          if (h(i) > swept(i)) swept(i) = h(i);
+        });
   }
 
   // The particles still iterating, in slot order (public for nvcc).
@@ -242,7 +249,7 @@ class DensitySolver {
 
  private:
   IndexView<Space> state_, list_;
-  ScalarView<Space> hlo_, hhi_;
+  ScalarView<Space> hlo_, hhi_, swept_;
   bool track_swept_h_ = false;
 };
 

@@ -22,11 +22,11 @@ namespace ksph {
 // What a force evaluation tells other ranks' ghosts between its phases
 // (parallel/ghost_sync.hpp); on one rank, nothing.
 struct NoGhosts {
-  // Several ranks: the density pass reports the largest h it searched with,
+  // Several ranks: the density pass reports each solved particle's largest h searched,
   // and the half shell skips the pairs of two ghosts.
   static constexpr bool distributed = false;
-  template <class P, class R>
-  bool density_done(const P&, const R&) const {
+  template <class P, class A, class R>
+  bool density_done(const P&, const A&, const R&) const {
     return true;  // false: h outgrew the halo, the evaluation stops there
   }
   template <class P, class M>
@@ -88,7 +88,7 @@ class ForceRecipe {
       density_iterations_ += density_report_.iterations;
       density_visits_ += density_report_.particle_visits;
       ++evaluations_;
-      if (!ghosts.density_done(ps, density_report_)) {
+      if (!ghosts.density_done(ps, active, density_.swept_h())) {
         // evaluated again from the same state: a switch's history is the div v this pass overwrote
         if (switch_needs_history(opt)) restore_divv_history(ps, active, divv_before_);
         return false;

@@ -33,18 +33,16 @@
 namespace ksph {
 
 namespace detail {
-// sum of ln h and the largest h over the first n particles (a free function: nvcc
-// forbids extended lambdas in private member functions)
+// sum of ln h over the first n particles (a free function: nvcc forbids
+// extended lambdas in private member functions)
 template <class View>
-void log_sum_and_max(const View& h, int n, double& sum_log, double& hmax) {
+double log_sum(const View& h, int n) {
   using Space = typename View::execution_space;
+  double s = 0.0;
   Kokkos::parallel_reduce(
       "ksph::dist::h", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(int i, double& s, double& m) {
-        s += math::log(static_cast<double>(h(i)));
-        m = math::max(m, static_cast<double>(h(i)));
-      },
-      sum_log, Kokkos::Max<double>(hmax));
+      KOKKOS_LAMBDA(int i, double& v) { v += math::log(static_cast<double>(h(i))); }, s);
+  return s;
 }
 }  // namespace detail
 
@@ -384,18 +382,23 @@ class Simulation {
   ActiveSet<Space> evaluate_distributed(const Select& select, const MakeElapsed& elapsed,
                                         const ActiveRegion* region = nullptr) {
     const Comm& comm = dist_->comm();
-    double sum_log = 0.0, hmax = 0.0;
-    detail::log_sum_and_max(ps_.scalar(Scalar::SmoothingLength), static_cast<int>(ps_.size()), sum_log, hmax);
+    const double sum_log = detail::log_sum(ps_.scalar(Scalar::SmoothingLength), static_cast<int>(ps_.size()));
     const long n_total = comm.sum(static_cast<long>(ps_.size()));
     double typical = std::exp(comm.sum(sum_log) / std::max(1L, n_total));
     if (!std::isfinite(typical) || !(typical > 0.0)) typical = 1.0;
     const CellGrid<Dim> grid = force_cell_grid<Dim, K>(box_, typical, static_cast<std::size_t>(n_total));
-    double width = 1.1 * K::radius * comm.max(hmax) + grid.width;
+    using Support = typename ForceRecipe<Dim, K, Space, Shapes>::SupportRadius;
+    std::vector<double> support, widths, needed;  // per domain cell
+    {
+      auto scope = times_.time(Phase::Exchange);
+      support = dist_->largest_support(ps_, dist_->owned(), Support{ps_.scalar(Scalar::SmoothingLength)});
+      widths = halo_widths(*dist_, support, 1.1, grid.width);
+    }
     for (bool first = true;; first = false) {
       {
         auto scope = times_.time(Phase::Exchange);
         const FieldSet sent = ghost_record_fields();
-        dist_->add_ghosts(ps_, width, region, &sent);
+        dist_->add_ghosts(ps_, widths, region, &sent);
       }
       forces_.bin(ps_, box_, times_, &grid);
       dist_->locate(forces_.cells().permutation());
@@ -407,12 +410,12 @@ class Simulation {
       const std::pair<std::size_t, std::size_t> all(0, ps_.size());
       const auto hs = ps_.scalar(Scalar::SmoothingLength);
       Kokkos::deep_copy(Kokkos::subview(h_before_, all), Kokkos::subview(hs, all));
-      double needed = 0.0;
-      const GhostSync<Dim, Space> sync{dist_.get(), K::radius, width, grid.width, &needed, over_all};
+      const GhostSync<Dim, Space> sync{dist_.get(), K::radius, &support, &widths,
+                                       grid.width,  &needed,   over_all};
       if (forces_.evaluate(ps_, box_, opt_, times_, active, elapsed(), sync)) return active;
       Kokkos::deep_copy(Kokkos::subview(hs, all), Kokkos::subview(h_before_, all));
       release_ghosts();
-      width = 1.1 * needed;
+      for (std::size_t c = 0; c < widths.size(); ++c) widths[c] = std::max(widths[c], 1.1 * needed[c]);
       ++halo_retries_;
     }
   }
