@@ -228,7 +228,8 @@ def main():
     p.add_argument("--latency", type=float, default=2e-6)
     p.add_argument("--bandwidth", type=float, default=10e9)
     p.add_argument("--pack", type=float, default=1.05e-9, help="s per byte (perf/scaling_model.py's fit)")
-    p.add_argument("--bytes-per-ghost", type=float, default=200.0 + 6 * 8, help="record + refreshes")
+    p.add_argument("--bytes-per-ghost", type=float, default=12 * 8 + 6 * 8,
+                   help="record (ghost_record_fields: 12 values in 3D) + the density refresh")
     p.add_argument("--exchanges", type=int, default=5, help="point-to-point exchanges per substep")
     p.add_argument("--collectives", type=int, default=6, help="collectives per substep")
     p.add_argument("--sample", type=int, default=4, help="ranks whose ghosts are counted per substep")
