@@ -187,13 +187,9 @@ class DensitySolver {
                                                    static_cast<Real>(tol),
                                                    adaptive};
     DensityReport rep;
-    if (track_swept_h_) {
-      if (swept_.extent(0) < ps.size()) swept_ = ScalarView<Space>("ksph::density::swept", n);
-      Kokkos::deep_copy(Kokkos::subview(swept_, std::make_pair(0, n)),
-                        Kokkos::subview(ps.scalar(Scalar::SmoothingLength), std::make_pair(0, n)));
-    }
+    if (track_swept_h_ && swept_.extent(0) < ps.size()) swept_ = ScalarView<Space>("ksph::density::swept", n);
     for (int it = 0; it < (adaptive ? max_iter : 1); ++it) {
-      if (track_swept_h_) note_swept_h(ps, active);
+      if (track_swept_h_) note_swept_h(ps, active, it == 0);
       for_each_neighbor<Shape>("ksph::density", cells, ps.position(), ev, active);
       ++rep.iterations;
       rep.particle_visits += active.count;
@@ -213,18 +209,18 @@ class DensitySolver {
   // Keep each particle's largest h of every sweep, not only the converged one
   // (several ranks: an iterate may search wider than the final h, and the halo must hold it).
   void track_swept_h(bool on) { track_swept_h_ = on; }
-  // Per particle (when tracked): the largest h the last solve searched with (its
-  // h at the start for a particle it did not solve); the final h may be larger.
+  // Per particle the last solve solved (when tracked): the largest h it searched
+  // with (the final h may be larger). Other entries are left over from earlier solves.
   const ScalarView<Space>& swept_h() const { return swept_; }
 
   // (public for nvcc)
-  void note_swept_h(const ParticleSet<Dim, Space>& ps, const ActiveSet<Space>& active) {
+  void note_swept_h(const ParticleSet<Dim, Space>& ps, const ActiveSet<Space>& active, bool first) {
     const auto h = ps.scalar(Scalar::SmoothingLength);
     const auto swept = swept_;
     Kokkos::parallel_for(
         "ksph::density::swept", Kokkos::RangePolicy<Space>(0, active.count), KOKKOS_LAMBDA(int k) {
           const int i = active(k);
-          if (h(i) > swept(i)) swept(i) = h(i);
+          if (first || h(i) > swept(i)) swept(i) = h(i);
         });
   }
 

@@ -389,16 +389,17 @@ class Simulation {
     const CellGrid<Dim> grid = force_cell_grid<Dim, K>(box_, typical, static_cast<std::size_t>(n_total));
     using Support = typename ForceRecipe<Dim, K, Space, Shapes>::SupportRadius;
     std::vector<double> support, widths, needed;  // per domain cell
+    std::vector<int> cells;                       // per owned particle, until the first gathering
     {
       auto scope = times_.time(Phase::Exchange);
-      support = dist_->largest_support(ps_, dist_->owned(), Support{ps_.scalar(Scalar::SmoothingLength)});
+      support = dist_->owned_cells(ps_, Support{ps_.scalar(Scalar::SmoothingLength)}, cells);
       widths = halo_widths(*dist_, support, 1.1, grid.width);
     }
     for (bool first = true;; first = false) {
       {
         auto scope = times_.time(Phase::Exchange);
         const FieldSet sent = ghost_record_fields();
-        dist_->add_ghosts(ps_, widths, region, &sent);
+        dist_->add_ghosts(ps_, widths, region, &sent, first ? &cells : nullptr);
       }
       forces_.bin(ps_, box_, times_, &grid);
       dist_->locate(forces_.cells().permutation());
