@@ -140,7 +140,8 @@ def test_individual_steps_restart_on_other_rank_counts(tmp):
     per_rank = full.get("per_rank", {})
     expect(len(per_rank.get("particles", [])) == 2 and sum(per_rank["particles"]) == full["particles"] and
            len(per_rank.get("step_seconds_outside_exchange", [])) == 2 and
-           per_rank.get("work_imbalance", 9) <= 1.1, f"summary.json: how the 2 ranks shared the run: {per_rank}")
+           per_rank.get("work_imbalance", 9) <= 1.1 and isinstance(per_rank.get("halo_retries"), int) and
+           0 <= per_rank["halo_retries"] < full["steps"], f"summary.json: how the 2 ranks shared the run: {per_rank}")
     # what one rank sends the other receives, byte for byte; both send, and both hold ghosts
     sent, got = per_rank.get("bytes_sent", []), per_rank.get("bytes_received", [])
     expect(len(sent) == 2 and len(got) == 2 and sent[0] == got[1] and sent[1] == got[0] and min(sent) > 0 and

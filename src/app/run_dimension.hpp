@@ -420,6 +420,8 @@ int run_simulation(SceneDoc& doc, const Scene& scene, const SceneKind& kind, Sta
     }
     r.add_object("phases", phases);
     r.add_object("phases_in_mpi", phases_mpi);
+    // evaluations repeated because h outgrew a domain cell's halo (every rank repeats them together)
+    r.add("halo_retries", s.halo_retries());
     r.add("work_imbalance", dist->imbalance());
     r.add("recuts", dist->recuts());
     j.add_object("per_rank", r);
