@@ -42,23 +42,6 @@ std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, co
   auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c);
   return std::vector<int>(hc.data(), hc.data() + count);
 }
-// The same, and in `most` (zeroed, one entry per domain cell) the largest support(i) in each.
-template <int Dim, class Space, class Support>
-std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, const DomainGrid<Dim>& g,
-                                   const Support& support, const Kokkos::View<double*, Space>& most) {
-  IndexView<Space> c(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::cell"), std::max(1, count));
-  Kokkos::parallel_for(
-      "ksph::dist::domain_cell_support", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
-        double p[Dim];
-        for (int d = 0; d < Dim; ++d) p[d] = x(k, d);
-        const int cell = g.cell(p);
-        c(k) = cell;
-        const double s = support(k);
-        if (s > most(cell)) Kokkos::atomic_fetch_max(&most(cell), s);  // max: the same whatever the order
-      });
-  auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c);
-  return std::vector<int>(hc.data(), hc.data() + count);
-}
 // Particles (weights empty) or their weights per domain cell.
 inline std::vector<double> cell_weights(const std::vector<int>& cells, const std::vector<double>& weights,
                                         int domain_cells) {
@@ -259,25 +242,15 @@ class Distribution {
     return region;
   }
 
-  // Before add_ghosts: the domain cell of each owned particle (cells, for the
-  // next add_ghosts), and per domain cell over every rank the largest support(i)
-  // (a device functor) of an owned particle in it. One pass for both.
+  // Per domain cell, over every rank: the largest support(i) (a device functor)
+  // of the particles of `of` (owned ones) in it. With cells: also each one's
+  // domain cell, in the order of `of` (for the next add_ghosts). One pass for both.
   template <class Support>
-  std::vector<double> owned_cells(const Particles& ps, const Support& support,
-                                  std::vector<int>& cells) const {
+  std::vector<double> largest_support(const Particles& ps, const ActiveSet<Space>& of, const Support& support,
+                                      std::vector<int>* cells = nullptr) const {
     Kokkos::View<double*, Space> most("ksph::dist::support", map_.cells());
-    cells = detail::host_domain_cells<Dim, Space>(ps.position(), static_cast<int>(ps.size()), map_.grid(),
-                                                  support, most);
-    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), most);
-    std::vector<double> per_cell(h.data(), h.data() + map_.cells());
-    comm_.max(per_cell);
-    return per_cell;
-  }
-  // Per domain cell, over every rank: the largest support(i) of the particles of `of` (owned ones) in it.
-  template <class Support>
-  std::vector<double> largest_support(const Particles& ps, const ActiveSet<Space>& of,
-                                      const Support& support) const {
-    Kokkos::View<double*, Space> most("ksph::dist::support", map_.cells());
+    IndexView<Space> c(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::cell"),
+                       cells ? std::max(1, of.count) : 0);
     const auto x = ps.position();
     const auto g = map_.grid();
     Kokkos::parallel_for(
@@ -285,10 +258,16 @@ class Distribution {
           const int i = of(k);
           double p[Dim];
           for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
+          const int cell = g.cell(p);
+          if (c.extent(0)) c(k) = cell;
           const double s = support(i);
-          auto& m = most(g.cell(p));
+          auto& m = most(cell);
           if (s > m) Kokkos::atomic_fetch_max(&m, s);  // max: the same whatever the order
         });
+    if (cells) {
+      auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c);
+      cells->assign(hc.data(), hc.data() + of.count);
+    }
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), most);
     std::vector<double> per_cell(h.data(), h.data() + map_.cells());
     comm_.max(per_cell);
@@ -300,7 +279,7 @@ class Distribution {
   // only of the region's cells (and `rings` largest widths around them): the other
   // cells hold no active particle, and what their particles compute is not used.
   // sent: the attributes a ghost carries (null: all; the others arrive NaN);
-  // cells: the owned particles' domain cells as owned_cells() gave them, if no
+  // cells: the owned particles' domain cells as largest_support() gave them, if no
   // particle moved since (null: found here).
   void add_ghosts(Particles& ps, const std::vector<double>& widths, const ActiveRegion* region = nullptr,
                   const FieldSet* sent = nullptr, const std::vector<int>* cells = nullptr) {

@@ -392,7 +392,8 @@ class Simulation {
     std::vector<int> cells;                       // per owned particle, until the first gathering
     {
       auto scope = times_.time(Phase::Exchange);
-      support = dist_->owned_cells(ps_, Support{ps_.scalar(Scalar::SmoothingLength)}, cells);
+      support = dist_->largest_support(ps_, ActiveSet<Space>::all(static_cast<int>(ps_.size())),
+                                       Support{ps_.scalar(Scalar::SmoothingLength)}, &cells);
       widths = halo_widths(*dist_, support, 1.1, grid.width);
     }
     for (bool first = true;; first = false) {
