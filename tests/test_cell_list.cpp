@@ -1,7 +1,9 @@
 // Counts, offsets and permutation of the counting sort are consistent, the
 // reorder keeps every attribute attached to its id, and bad input is rejected.
+#include <cmath>
 #include <limits>
 #include <numeric>
+#include <random>
 #include <set>
 
 #include "neighbors/cell_list.hpp"
@@ -130,6 +132,62 @@ TYPED_TEST(CellListTest, ReorderKeepsAttributesWithTheirId) {
   cells.build(make_cell_grid(box, 0.2, ps.size()), ps.position(), ps.size());
   auto perm = to_host(cells.permutation());
   for (std::size_t k = 0; k < pts.size(); ++k) EXPECT_EQ(perm(k), static_cast<int>(k));
+}
+
+// After particles in cell order move a little (a substep), the reorder of only
+// the displaced slots gives every attribute what the whole permutation gives.
+TYPED_TEST(CellListTest, ReorderOfTheMovedSlotsMatchesTheWholePermutation) {
+  constexpr int D = TypeParam::dim;
+  using S = typename TypeParam::space;
+  const auto box = box_of<D>(0.0, 1.0, true);
+  std::array<double, D> hi;
+  hi.fill(1.0);
+  const auto pts = random_points<D>(4000, box.lo, hi, 5);
+  FieldSet fields;
+  fields.add(Scalar::Density).add(Vector::Acceleration);
+  auto ps = make_particles<D, S>(pts, fields);
+  auto rho = Kokkos::create_mirror_view(ps.scalar(Scalar::Density));
+  auto a = Kokkos::create_mirror_view(ps.vector(Vector::Acceleration));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    rho(i) = 1.0 + 0.5 * i;
+    for (int d = 0; d < D; ++d) a(i, d) = -2.0 * i - d;
+  }
+  Kokkos::deep_copy(ps.scalar(Scalar::Density), rho);
+  Kokkos::deep_copy(ps.vector(Vector::Acceleration), a);
+  const auto grid = make_cell_grid(box, 0.1, ps.size());
+  CellList<D, S> cells;
+  cells.build(grid, ps.position(), ps.size(), ps.ids());
+  ps.reorder(cells.permutation());
+  // one particle in 50 moves by up to half a cell (0.1 wide): some change cell, most stay
+  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.position());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> step(-0.05, 0.05);
+  for (std::size_t i = 0; i < pts.size(); i += 50)
+    for (int d = 0; d < D; ++d) x(i, d) = std::fmod(x(i, d) + step(rng) + 1.0, 1.0);
+  Kokkos::deep_copy(ps.position(), x);
+  cells.build(grid, ps.position(), ps.size(), ps.ids());
+  ParticleSet<D, S> whole(ps.size(), fields);
+  whole.copy_from(ps);
+  const int moved = cells.displaced();
+  ASSERT_GT(moved, 0);
+  ASSERT_LT(moved, static_cast<int>(ps.size()));  // a real subset
+  auto slots = to_host(cells.moved());
+  auto perm = to_host(cells.permutation());
+  for (int k = 0; k < moved; ++k) EXPECT_NE(perm(slots(k)), slots(k));
+  ps.reorder(cells.permutation(), cells.moved(), moved);
+  whole.reorder(cells.permutation());
+  const auto ids1 = to_host(ps.ids()), ids2 = to_host(whole.ids());
+  const auto x1 = to_host(ps.position()), x2 = to_host(whole.position());
+  const auto r1 = to_host(ps.scalar(Scalar::Density)), r2 = to_host(whole.scalar(Scalar::Density));
+  const auto a1 = to_host(ps.vector(Vector::Acceleration)), a2 = to_host(whole.vector(Vector::Acceleration));
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    ASSERT_EQ(ids1(k), ids2(k)) << "slot " << k;
+    EXPECT_EQ(r1(k), r2(k));
+    for (int d = 0; d < D; ++d) {
+      EXPECT_EQ(x1(k, d), x2(k, d));
+      EXPECT_EQ(a1(k, d), a2(k, d));
+    }
+  }
 }
 
 TYPED_TEST(CellListTest, UnrequestedAttributesAreNotAllocated) {

@@ -16,19 +16,24 @@
 namespace ksph {
 
 namespace detail {
-// new a[k] = old a[perm[k]], through a scratch buffer of at least n 8-byte slots.
+// new a[s] = old a[perm[s]] for the slots s = slots(0 .. count-1) (slots empty:
+// s = 0 .. count-1), through a scratch buffer of at least count 8-byte slots.
+// The slots left out must be fixed points of perm: then {perm[s]} = {s}.
 // A free function: nvcc forbids extended lambdas in private member functions.
 template <class Space, class View>
-void permute(const View& a, const IndexView<Space>& perm, double* scratch, int n) {
+void permute(const View& a, const IndexView<Space>& perm, const IndexView<Space>& slots, double* scratch,
+             int count) {
   using T = typename View::non_const_value_type;
   static_assert(sizeof(T) <= sizeof(double), "scratch holds 8-byte values");
   Kokkos::View<T*, typename Space::memory_space, Kokkos::MemoryUnmanaged> tmp(reinterpret_cast<T*>(scratch),
-                                                                              n);
+                                                                              count);
+  const bool listed = slots.extent(0) > 0;
   Kokkos::parallel_for(
-      "ksph::reorder::gather", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(int k) { tmp(k) = a(perm(k)); });
+      "ksph::reorder::gather", Kokkos::RangePolicy<Space>(0, count),
+      KOKKOS_LAMBDA(int k) { tmp(k) = a(perm(listed ? slots(k) : k)); });
   Kokkos::parallel_for(
-      "ksph::reorder::copy_back", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int k) { a(k) = tmp(k); });
+      "ksph::reorder::copy_back", Kokkos::RangePolicy<Space>(0, count),
+      KOKKOS_LAMBDA(int k) { a(listed ? slots(k) : k) = tmp(k); });
 }
 // a[dst[k]] = a[src[k]] for k < count (no src is also a dst, so the order does not matter)
 template <class Space, class View, class Dst, class Src>
@@ -80,18 +85,29 @@ class ParticleSet {
 
   // Reorders every allocated attribute: new[k] = old[perm[k]]. perm must be a
   // permutation of 0..size()-1. Uses one scratch buffer, reused across calls.
-  void reorder(const IndexView<Space>& perm) {
+  // moved (count slots): the slots k with perm[k] != k, if known (a cell list
+  // after a substep: O(moved) per attribute, not O(size())).
+  void reorder(const IndexView<Space>& perm, const IndexView<Space>& moved = IndexView<Space>(),
+               int count = -1) {
     if (perm.extent(0) < n_) throw std::invalid_argument("ParticleSet::reorder: permutation too short");
-    if (scratch_.extent(0) < n_)
+    if (count < 0) count = static_cast<int>(n_);
+    if (count == 0) return;
+    if (count < static_cast<int>(n_) && moved.extent(0) < static_cast<std::size_t>(count))
+      throw std::invalid_argument("ParticleSet::reorder: fewer moved slots than counted");
+    const IndexView<Space> slots = count < static_cast<int>(n_) ? moved : IndexView<Space>();
+    if (scratch_.extent(0) < static_cast<std::size_t>(count))
       scratch_ = Kokkos::View<double*, typename Space::memory_space>(
           Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::scratch"), n_);
+    const auto permute = [&](const auto& a) {
+      detail::permute<Space>(a, perm, slots, scratch_.data(), count);
+    };
     for (int f = 0; f < kScalarCount; ++f)
-      if (fields_.has(static_cast<Scalar>(f))) permute(scalars_[f], perm);
-    for (int d = 0; d < Dim; ++d) permute(Kokkos::subview(position_, Kokkos::ALL, d), perm);
+      if (fields_.has(static_cast<Scalar>(f))) permute(scalars_[f]);
+    for (int d = 0; d < Dim; ++d) permute(Kokkos::subview(position_, Kokkos::ALL, d));
     for (int f = 0; f < kVectorCount; ++f)
       if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
-        for (int d = 0; d < Dim; ++d) permute(Kokkos::subview(vectors_[f], Kokkos::ALL, d), perm);
-    permute(ids_, perm);
+        for (int d = 0; d < Dim; ++d) permute(Kokkos::subview(vectors_[f], Kokkos::ALL, d));
+    permute(ids_);
   }
 
   // Row dst(k) of every attribute takes row src(k), k < count (no src may also
@@ -179,11 +195,6 @@ class ParticleSet {
       if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
         vectors_[f] = Vectors(std::string(kVectorNames[f]), padded(n));
     ids_ = Ids("ParticleIDs", padded(n));
-  }
-
-  template <class View>
-  void permute(const View& a, const IndexView<Space>& perm) {
-    detail::permute<Space>(a, perm, scratch_.data(), static_cast<int>(n_));
   }
 
   std::size_t n_ = 0;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "core/types.hpp"
@@ -41,14 +42,23 @@ class CellList {
   // How many slots hold a particle other than their own index: 0 means the
   // particles are already in cell order. The neighbour loop visits candidates
   // in slot order either way, so whether one reorders changes speed, never results.
-  int displaced() const {
+  // Lists those slots too (moved()): a reorder then copies only them.
+  int displaced() {
     const auto perm = perm_;
+    const auto moved = moved_;
     int count = 0;
-    Kokkos::parallel_reduce(
+    Kokkos::parallel_scan(
         "ksph::cells::displaced", Kokkos::RangePolicy<Space>(0, n_),
-        KOKKOS_LAMBDA(int k, int& c) { c += perm(k) != k; }, count);
+        KOKKOS_LAMBDA(int k, int& c, bool final) {
+          if (perm(k) == k) return;
+          if (final) moved(c) = k;
+          ++c;
+        },
+        count);
     return count;
   }
+  // The slots displaced() found (valid until the next build).
+  const Index& moved() const { return moved_; }
 
   const CellGrid<Dim>& grid() const { return grid_; }
   std::size_t size() const { return n_; }
@@ -93,6 +103,17 @@ class CellList {
     }
   }
 
+  // The cell of particle i (the upper face of a periodic axis is moved to its lower face).
+  KOKKOS_INLINE_FUNCTION static int cell_of_particle(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x,
+                                                     int i) {
+    int c[Dim];
+    for (int d = 0; d < Dim; ++d) {
+      if (g.periodic[d] && x(i, d) >= g.lo[d] + g.extent[d]) x(i, d) = g.lo[d];
+      c[d] = g.coord(x(i, d), d);
+    }
+    return g.linear(c);
+  }
+
   void detail_build(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x, int n, const IdView<Space>& ids) {
     const int nc = g.total;
     auto cell_of = cell_of_;
@@ -105,17 +126,25 @@ class CellList {
           counts(c) = 0;
           cursor(c) = 0;
         });
+    // On CPUs the particles mostly arrive in cell order (the last substep's), so
+    // a thread takes a chunk and adds each run of one cell with one atomic (an
+    // atomic per particle was 6 % of a Sedov 3D run at 100^3); a GPU thread takes one.
+    constexpr bool runs = std::is_same<typename Space::memory_space, Kokkos::HostSpace>::value;
+    const int chunks = runs ? (n + kRun - 1) / kRun : n;
     Kokkos::parallel_for(
-        "ksph::cells::count", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-          int c[Dim];
-          for (int d = 0; d < Dim; ++d) {
-            // the upper face of a periodic axis is its lower face
-            if (g.periodic[d] && x(i, d) >= g.lo[d] + g.extent[d]) x(i, d) = g.lo[d];
-            c[d] = g.coord(x(i, d), d);
+        "ksph::cells::count", Kokkos::RangePolicy<Space>(0, chunks), KOKKOS_LAMBDA(int ch) {
+          const int b = runs ? ch * kRun : ch, e = runs ? (b + kRun < n ? b + kRun : n) : ch + 1;
+          int run_cell = -1, run = 0;
+          for (int i = b; i < e; ++i) {
+            const int idx = cell_of_particle(g, x, i);
+            cell_of(i) = idx;
+            if (idx != run_cell) {
+              if (run) Kokkos::atomic_add(&counts(run_cell), run);
+              run_cell = idx, run = 0;
+            }
+            ++run;
           }
-          const int idx = g.linear(c);
-          cell_of(i) = idx;
-          Kokkos::atomic_add(&counts(idx), 1);
+          if (run) Kokkos::atomic_add(&counts(run_cell), run);
         });
     Kokkos::parallel_scan(
         "ksph::cells::offset_scan", Kokkos::RangePolicy<Space>(0, nc + 1),
@@ -125,9 +154,16 @@ class CellList {
           sum += cnt;
         });
     Kokkos::parallel_for(
-        "ksph::cells::scatter", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-          const int c = cell_of(i);
-          perm(offsets(c) + Kokkos::atomic_fetch_add(&cursor(c), 1)) = i;
+        "ksph::cells::scatter", Kokkos::RangePolicy<Space>(0, chunks), KOKKOS_LAMBDA(int ch) {
+          const int b = runs ? ch * kRun : ch, e = runs ? (b + kRun < n ? b + kRun : n) : ch + 1;
+          for (int i = b; i < e;) {
+            const int c = cell_of(i);
+            int j = i + 1;
+            while (j < e && cell_of(j) == c) ++j;
+            const int at = offsets(c) + Kokkos::atomic_fetch_add(&cursor(c), j - i);
+            for (int k = i; k < j; ++k) perm(at + (k - i)) = k;
+            i = j;
+          }
         });
     // Insertion sort per cell (cells hold tens of particles): deterministic order.
     const bool by_id = ids.extent(0) > 0;
@@ -151,6 +187,7 @@ class CellList {
     if (cell_of_.extent(0) < n) {
       cell_of_ = Index(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::cells::cell_of"), n);
       perm_ = Index(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::cells::permutation"), n);
+      moved_ = Index(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::cells::moved"), n);
     }
     if (counts_.extent(0) < nc) {
       counts_ = Index("ksph::cells::counts", nc);
@@ -159,10 +196,11 @@ class CellList {
     }
   }
 
+  static constexpr int kRun = 512;  // particles per CPU thread's chunk in count and scatter
   CellGrid<Dim> grid_{};
   std::size_t n_ = 0;
   bool reordered_ = false;
-  Index cell_of_, counts_, cursor_, offsets_, perm_;
+  Index cell_of_, counts_, cursor_, offsets_, perm_, moved_;
 };
 
 }  // namespace ksph

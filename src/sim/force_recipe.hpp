@@ -60,8 +60,9 @@ class ForceRecipe {
     // Particles with other h than the typical one search their own radius.
     cells_.build(grid ? *grid : force_cell_grid<Dim, K>(box, typical_h(ps), n), ps.position(), n, ps.ids());
     // Every loop sweeps slot ranges, so the particles move into cell order
-    // whenever one of them left it (a copy of each attribute, a few per cent of a step).
-    if (cells_.displaced() > 0) ps.reorder(cells_.permutation());
+    // whenever one of them left it (a copy of each attribute in the slots that change).
+    const int moved = cells_.displaced();
+    if (moved > 0) ps.reorder(cells_.permutation(), cells_.moved(), moved);
     cells_.mark_reordered();
   }
 
@@ -211,7 +212,7 @@ class ForceRecipe {
     if (switch_needs_history(opt)) b += sizeof(Real);                     // div v before the pass
     if (opt.conductivity_switch_active()) b += 2 * sizeof(Real);          // lap u, neighbours' alpha
     if (opt.smoothing == SmoothingMode::Adaptive) b += 2 * sizeof(Real);  // Newton bracket
-    b += 2 * sizeof(int) + sizeof(double);  // cell index, permutation, reorder buffer
+    b += 3 * sizeof(int) + sizeof(double);  // cell index, permutation, moved slots, reorder buffer
     b += (3 * sizeof(int) * static_cast<std::size_t>(cells_.cell_count()) + n - 1) / n;  // cell counts
     if (opt.gradient == Gradient::IAD) b += sizeof(Real) * (Dim * Dim + 1);
     b += sizeof(Real) * pair_scratch_.sums.extent(1);  // half-shell sums without a place of their own
