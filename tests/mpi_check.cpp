@@ -203,6 +203,7 @@ int pair_census(const std::string& out) {
   b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
   const auto ic = make_uniform_box<3>(b, side, 1.0, 1.0, Placement::Jittered, 0.3, 7, 1.2348);
   PhysicsOptions o;
+  o.eta = 1.2348;  // the particles' (the grid follows it)
   const Comm& comm = Comm::world();
   auto wrap = [](double d) { return d - std::floor(d + 0.5); };
   auto count = [&](const std::vector<std::vector<double>>& x, const std::vector<double>& h, std::size_t own,
@@ -234,8 +235,9 @@ int pair_census(const std::string& out) {
   for (double v : host_scalar(ps, Scalar::SmoothingLength)) hmax = std::max(hmax, v);
   Distribution<3, Kokkos::DefaultExecutionSpace> dist(comm, b);
   dist.keep_owned(ps);
-  const double width =
-      1.1 * K::radius * hmax + force_cell_grid<3, K>(b, hmax, ic.size()).width;  // as a force evaluation
+  // as a force evaluation: the support and a cell
+  const double cell = force_cell_grid<3, K, Kokkos::DefaultExecutionSpace>(b, hmax, ic.size(), o).width;
+  const double width = 1.1 * K::radius * hmax + cell;
   dist.add_ghosts(ps, std::vector<double>(dist.map().cells(), width));  // one width: the model's uniform box
   host(ps, x, h);
   count(x, h, static_cast<std::size_t>(dist.owned_count()), mine);

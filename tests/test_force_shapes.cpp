@@ -196,5 +196,48 @@ TEST(ForceShapes, ConductivitySwitchSumsMatchBruteForce2DIad) {
   check_switch_sums<2, CubicSpline<2>, WindowForceShapes>(o);
 }
 
+// The force grid's coarse cells (sim/force_recipe.hpp): on CPUs with adaptive h
+// wide enough that a row of cells across the support's diameter holds
+// kRowParticles particles, never narrower than the support R; 1D and a fixed h keep R.
+template <int Dim, class K>
+double force_width(double eta, SmoothingMode mode, int side) {
+  Box<Dim> b;
+  for (int d = 0; d < Dim; ++d) b.lo[d] = 0, b.extent[d] = 1, b.periodic[d] = true;
+  PhysicsOptions o;
+  o.eta = eta;
+  o.smoothing = mode;
+  const double h = eta / side;
+  std::size_t n = 1;
+  for (int d = 0; d < Dim; ++d) n *= side;
+  return force_cell_grid<Dim, K, Kokkos::DefaultHostExecutionSpace>(b, h, n, o).width;
+}
+
+TEST(ForceShapes, CoarseCellsHoldTheRowsParticles) {
+  const int side = 48;
+  const double dx = 1.0 / side;
+  // 3D cubic at 48 neighbours: width^2 * 2R = 55 particle volumes, about 1.6 R
+  {
+    const double eta = 1.1272, R = CubicSpline<3>::radius * eta * dx;
+    const double w = force_width<3, CubicSpline<3>>(eta, SmoothingMode::Adaptive, side);
+    EXPECT_NEAR(w * w * 2.0 * R / (dx * dx * dx), kRowParticles<3> * kCellWidthPad * kCellWidthPad, 1e-12);
+    EXPECT_GT(w, 1.5 * R);
+  }
+  // 2D Wendland C4 at eta 1.5: width * 2R = 32 particle areas
+  {
+    const double eta = 1.5, R = WendlandC4<2>::radius * eta * dx;
+    const double w = force_width<2, WendlandC4<2>>(eta, SmoothingMode::Adaptive, side);
+    EXPECT_NEAR(w * 2.0 * R / (dx * dx), kRowParticles<2> * kCellWidthPad, 1e-12);
+  }
+  // many neighbours: the rows are long enough at R already
+  {
+    const double eta = 2.2, R = WendlandC4<3>::radius * eta * dx;
+    EXPECT_DOUBLE_EQ((force_width<3, WendlandC4<3>>(eta, SmoothingMode::Adaptive, side)), R);
+  }
+  // 1D and a fixed h follow the support
+  // (eta 2.5 in 1D: at eta 1 the cell count cap near 2n widens the cells anyway)
+  EXPECT_DOUBLE_EQ((force_width<1, CubicSpline<1>>(2.5, SmoothingMode::Adaptive, 400)), 2.0 * 2.5 / 400);
+  EXPECT_DOUBLE_EQ((force_width<3, CubicSpline<3>>(1.1272, SmoothingMode::Fixed, side)), 2.0 * 1.1272 * dx);
+}
+
 }  // namespace
 }  // namespace ksph

@@ -31,7 +31,7 @@ struct CellGrid {
   bool wall[Dim];  // reflecting walls on a non-periodic axis
   int total;       // number of cells
   int x_split;     // fine cells along x per coarse cell
-  double width;    // coarse cell width (the search radius the grid was made for)
+  double width;    // coarse cell width (at least the search radius the grid was made for)
 
   // Cell coordinate along axis d of a point inside the box (periodic axes:
   // inside [lo, hi), which CellList::build ensures). Clamped, so round-off at

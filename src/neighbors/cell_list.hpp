@@ -114,6 +114,12 @@ class CellList {
     return g.linear(c);
   }
 
+  // Chunk ch's particles [b, e) in count and scatter: kRun of them for a CPU thread (runs), one for a GPU's.
+  KOKKOS_INLINE_FUNCTION static void chunk_bounds(bool runs, int ch, int n, int& b, int& e) {
+    b = runs ? ch * kRun : ch;
+    e = runs ? (b + kRun < n ? b + kRun : n) : ch + 1;
+  }
+
   void detail_build(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x, int n, const IdView<Space>& ids) {
     const int nc = g.total;
     auto cell_of = cell_of_;
@@ -133,7 +139,8 @@ class CellList {
     const int chunks = runs ? (n + kRun - 1) / kRun : n;
     Kokkos::parallel_for(
         "ksph::cells::count", Kokkos::RangePolicy<Space>(0, chunks), KOKKOS_LAMBDA(int ch) {
-          const int b = runs ? ch * kRun : ch, e = runs ? (b + kRun < n ? b + kRun : n) : ch + 1;
+          int b, e;
+          chunk_bounds(runs, ch, n, b, e);
           int run_cell = -1, run = 0;
           for (int i = b; i < e; ++i) {
             const int idx = cell_of_particle(g, x, i);
@@ -155,7 +162,8 @@ class CellList {
         });
     Kokkos::parallel_for(
         "ksph::cells::scatter", Kokkos::RangePolicy<Space>(0, chunks), KOKKOS_LAMBDA(int ch) {
-          const int b = runs ? ch * kRun : ch, e = runs ? (b + kRun < n ? b + kRun : n) : ch + 1;
+          int b, e;
+          chunk_bounds(runs, ch, n, b, e);
           for (int i = b; i < e;) {
             const int c = cell_of(i);
             int j = i + 1;

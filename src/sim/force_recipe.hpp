@@ -40,11 +40,36 @@ struct NoGhosts {
   static constexpr double (*global_max)(double) = nullptr;
 };
 
-// The cell grid of a bin: cells follow the typical support, capped near the
-// particle count (both global on several ranks, so every rank has one grid).
-template <int Dim, class K>
-CellGrid<Dim> force_cell_grid(const Box<Dim>& box, double typical_h, std::size_t n_total) {
-  return make_cell_grid(box, std::min(K::radius * typical_h, max_search_radius(box)), n_total);
+// Particles in a row of candidates (coarse cells across, the support's
+// diameter along x) at which the CPU loops ran fastest: wider cells fill the
+// vector units and walk fewer rows, narrower ones waste fewer candidates. The
+// same count fits the 3D blast (cubic spline, 48 neighbours: cells 1.6x the
+// support) and the 3D box (Wendland C4, 100: 1.1x); perf/README.md, "Coarse
+// cells by the row's particles". In 1D a row is the whole axis: cells follow the support.
+template <int Dim>
+inline constexpr double kRowParticles = Dim == 3 ? 55.0 : 32.0;
+// A lattice's spacing can put that width on an exact fraction of the box, where
+// the round-off between one rank's and several ranks' typical h would pick
+// different cell counts (floor(extent / width)); the pad keeps it off the edge.
+inline constexpr double kCellWidthPad = 1.0 + 1e-9;
+
+// The cell grid of a bin: coarse cells at least the typical support R wide and,
+// on CPUs with adaptive h (h = eta * spacing), wide enough that a row holds
+// about kRowParticles particles; capped near the particle count. The inputs
+// are global on several ranks, so every rank has one grid. (GPUs keep R: not
+// measured there.)
+template <int Dim, class K, class Space>
+CellGrid<Dim> force_cell_grid(const Box<Dim>& box, double typical_h, std::size_t n_total,
+                              const PhysicsOptions& opt) {
+  const double R = K::radius * typical_h;
+  double width = R;
+  if constexpr (Dim > 1) {
+    if (is_host_space<Space> && opt.smoothing == SmoothingMode::Adaptive) {
+      const double volume = std::pow(typical_h / opt.eta, Dim);  // per particle
+      width = std::max(R, kCellWidthPad * std::pow(kRowParticles<Dim> * volume / (2.0 * R), 1.0 / (Dim - 1)));
+    }
+  }
+  return make_cell_grid(box, std::min(width, max_search_radius(box)), n_total);
 }
 
 template <int Dim, class K, class Space, class Shapes>
@@ -54,11 +79,13 @@ class ForceRecipe {
 
   // Cell list for the current positions; particles move into cell order.
   // grid: force_cell_grid of the run's typical h and particle count (none: this set's).
-  void bin(Particles& ps, const Box<Dim>& box, PhaseTimes& times, const CellGrid<Dim>* grid = nullptr) {
+  void bin(Particles& ps, const Box<Dim>& box, const PhysicsOptions& opt, PhaseTimes& times,
+           const CellGrid<Dim>* grid = nullptr) {
     auto scope = times.time(Phase::Bin);
     const std::size_t n = ps.size();
     // Particles with other h than the typical one search their own radius.
-    cells_.build(grid ? *grid : force_cell_grid<Dim, K>(box, typical_h(ps), n), ps.position(), n, ps.ids());
+    cells_.build(grid ? *grid : force_cell_grid<Dim, K, Space>(box, typical_h(ps), n, opt), ps.position(), n,
+                 ps.ids());
     // Every loop sweeps slot ranges, so the particles move into cell order
     // whenever one of them left it (a copy of each attribute in the slots that change).
     const int moved = cells_.displaced();

@@ -245,7 +245,7 @@ class Simulation {
   }
 
   void local_substep(Tick next) {
-    forces_.bin(ps_, box_, times_);
+    forces_.bin(ps_, box_, opt_, times_);
     const ActiveSet<Space>* active;
     {
       auto scope = times_.time(Phase::Integrate);
@@ -323,7 +323,7 @@ class Simulation {
   // On several ranks the ghosts stay until release_ghosts().
   void compute_forces(double since = 0.0) {
     if (dist_) return compute_forces_distributed(since);
-    forces_.bin(ps_, box_, times_);
+    forces_.bin(ps_, box_, opt_, times_);
     forces_.evaluate(ps_, box_, opt_, times_, ActiveSet<Space>::all(static_cast<int>(ps_.size())),
                      SameStep{since});
   }
@@ -386,7 +386,8 @@ class Simulation {
     const long n_total = comm.sum(static_cast<long>(ps_.size()));
     double typical = std::exp(comm.sum(sum_log) / std::max(1L, n_total));
     if (!std::isfinite(typical) || !(typical > 0.0)) typical = 1.0;
-    const CellGrid<Dim> grid = force_cell_grid<Dim, K>(box_, typical, static_cast<std::size_t>(n_total));
+    const CellGrid<Dim> grid =
+        force_cell_grid<Dim, K, Space>(box_, typical, static_cast<std::size_t>(n_total), opt_);
     using Support = typename ForceRecipe<Dim, K, Space, Shapes>::SupportRadius;
     std::vector<double> support, widths, needed;  // per domain cell
     std::vector<int> cells;                       // per owned particle, until the first gathering
@@ -402,7 +403,7 @@ class Simulation {
         const FieldSet sent = ghost_record_fields();
         dist_->add_ghosts(ps_, widths, region, &sent, first ? &cells : nullptr);
       }
-      forces_.bin(ps_, box_, times_, &grid);
+      forces_.bin(ps_, box_, opt_, times_, &grid);
       dist_->locate(forces_.cells().permutation());
       const ActiveSet<Space> active = select(first);
       // the half shell over all when more than half of all particles are active, as on one rank
