@@ -231,12 +231,44 @@ TEST(ForceShapes, CoarseCellsHoldTheRowsParticles) {
   // many neighbours: the rows are long enough at R already
   {
     const double eta = 2.2, R = WendlandC4<3>::radius * eta * dx;
-    EXPECT_DOUBLE_EQ((force_width<3, WendlandC4<3>>(eta, SmoothingMode::Adaptive, side)), R);
+    EXPECT_DOUBLE_EQ((force_width<3, WendlandC4<3>>(eta, SmoothingMode::Adaptive, side)), R * kCellWidthPad);
   }
   // 1D and a fixed h follow the support
   // (eta 2.5 in 1D: at eta 1 the cell count cap near 2n widens the cells anyway)
-  EXPECT_DOUBLE_EQ((force_width<1, CubicSpline<1>>(2.5, SmoothingMode::Adaptive, 400)), 2.0 * 2.5 / 400);
-  EXPECT_DOUBLE_EQ((force_width<3, CubicSpline<3>>(1.1272, SmoothingMode::Fixed, side)), 2.0 * 1.1272 * dx);
+  EXPECT_DOUBLE_EQ((force_width<1, CubicSpline<1>>(2.5, SmoothingMode::Adaptive, 400)),
+                   2.0 * 2.5 / 400 * kCellWidthPad);
+  EXPECT_DOUBLE_EQ((force_width<3, CubicSpline<3>>(1.1272, SmoothingMode::Fixed, side)),
+                   2.0 * 1.1272 * dx * kCellWidthPad);
+}
+
+// One rank's and several ranks' typical h differ in the last bits (a sum of
+// ln h in another order); where the width falls on an exact fraction of the
+// box, they must still give one cell count, or the ranks' grids differ from
+// one rank's. Both paths: the support R (1D at eta 2.5 and n = 400: R = 1/80;
+// a fixed h of 1/64: R = 1/32; 2D at eta 2.5 and n = 80^2, too many
+// neighbours to widen: R = 1/16) and the widened width.
+template <int Dim, class K>
+void expect_one_count_around(double h, SmoothingMode mode, double eta, std::size_t n) {
+  Box<Dim> b;
+  for (int d = 0; d < Dim; ++d) b.lo[d] = 0, b.extent[d] = 1, b.periodic[d] = true;
+  PhysicsOptions o;
+  o.eta = eta;
+  o.smoothing = mode;
+  const auto grid = [&](double s) {
+    return force_cell_grid<Dim, K, Kokkos::DefaultHostExecutionSpace>(b, h * s, n, o);
+  };
+  const auto mid = grid(1.0);
+  for (double s : {1.0 - 1e-13, 1.0 + 1e-13})
+    for (int d = 0; d < Dim; ++d)
+      EXPECT_EQ(grid(s).n[d], mid.n[d]) << "h " << h << " x " << s << ", axis " << d;
+}
+
+TEST(ForceShapes, TheCellCountDoesNotHangOnTheTypicalHsLastBits) {
+  expect_one_count_around<1, CubicSpline<1>>(2.5 / 400, SmoothingMode::Adaptive, 2.5, 400);
+  expect_one_count_around<3, CubicSpline<3>>(1.0 / 64, SmoothingMode::Fixed, 1.2, std::size_t(1) << 20);
+  expect_one_count_around<2, WendlandC4<2>>(2.5 / 80, SmoothingMode::Adaptive, 2.5, 80 * 80);
+  // the widened 2D width at eta 1.5 and n = 64^2: 32 dx^2 / 2R = 8 dx / eta = 1/12 of the box
+  expect_one_count_around<2, WendlandC4<2>>(1.5 / 64, SmoothingMode::Adaptive, 1.5, 64 * 64);
 }
 
 }  // namespace

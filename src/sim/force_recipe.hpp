@@ -48,10 +48,33 @@ struct NoGhosts {
 // cells by the row's particles". In 1D a row is the whole axis: cells follow the support.
 template <int Dim>
 inline constexpr double kRowParticles = Dim == 3 ? 55.0 : 32.0;
-// A lattice's spacing can put that width on an exact fraction of the box, where
-// the round-off between one rank's and several ranks' typical h would pick
-// different cell counts (floor(extent / width)); the pad keeps it off the edge.
+// A lattice's spacing can put the width (R or the widened one) on an exact
+// fraction of the box, where the round-off between one rank's and several
+// ranks' typical h would pick different cell counts (floor(extent / width));
+// the pad keeps it off the edge.
 inline constexpr double kCellWidthPad = 1.0 + 1e-9;
+
+namespace detail {
+// Sum of ln h over the first n particles (a free function: nvcc forbids
+// extended lambdas in private member functions).
+template <class View>
+double log_sum(const View& h, int n) {
+  using Space = typename View::execution_space;
+  double s = 0.0;
+  Kokkos::parallel_reduce(
+      "ksph::log_h", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int i, double& v) { v += math::log(static_cast<double>(h(i))); }, s);
+  return s;
+}
+}  // namespace detail
+
+// The typical h, the geometric mean, from the sum of ln h over n particles (on
+// several ranks: every rank's sum and count, so that every rank gets one grid);
+// 1 where there is no particle or h is not a positive finite number.
+inline double typical_h_from(double sum_log, long n) {
+  const double g = std::exp(sum_log / static_cast<double>(std::max(1L, n)));
+  return std::isfinite(g) && g > 0.0 ? g : 1.0;
+}
 
 // The cell grid of a bin: coarse cells at least the typical support R wide and,
 // on CPUs with adaptive h (h = eta * spacing), wide enough that a row holds
@@ -66,10 +89,10 @@ CellGrid<Dim> force_cell_grid(const Box<Dim>& box, double typical_h, std::size_t
   if constexpr (Dim > 1) {
     if (is_host_space<Space> && opt.smoothing == SmoothingMode::Adaptive) {
       const double volume = std::pow(typical_h / opt.eta, Dim);  // per particle
-      width = std::max(R, kCellWidthPad * std::pow(kRowParticles<Dim> * volume / (2.0 * R), 1.0 / (Dim - 1)));
+      width = std::max(R, std::pow(kRowParticles<Dim> * volume / (2.0 * R), 1.0 / (Dim - 1)));
     }
   }
-  return make_cell_grid(box, std::min(width, max_search_radius(box)), n_total);
+  return make_cell_grid(box, std::min(kCellWidthPad * width, max_search_radius(box)), n_total);
 }
 
 template <int Dim, class K, class Space, class Shapes>
@@ -282,13 +305,8 @@ class ForceRecipe {
 
   // Geometric mean of h: the cell width that suits most particles.
   static double typical_h(const Particles& ps) {
-    double sum_log = 0.0;
-    const auto h = ps.scalar(Scalar::SmoothingLength);
-    Kokkos::parallel_reduce(
-        "ksph::typical_h", Kokkos::RangePolicy<Space>(0, ps.size()),
-        KOKKOS_LAMBDA(int i, double& s) { s += math::log(static_cast<double>(h(i))); }, sum_log);
-    const double g = std::exp(sum_log / std::max<std::size_t>(1, ps.size()));
-    return std::isfinite(g) && g > 0.0 ? g : 1.0;
+    const int n = static_cast<int>(ps.size());
+    return typical_h_from(detail::log_sum(ps.scalar(Scalar::SmoothingLength), n), n);
   }
 
  private:

@@ -32,20 +32,6 @@
 
 namespace ksph {
 
-namespace detail {
-// sum of ln h over the first n particles (a free function: nvcc forbids
-// extended lambdas in private member functions)
-template <class View>
-double log_sum(const View& h, int n) {
-  using Space = typename View::execution_space;
-  double s = 0.0;
-  Kokkos::parallel_reduce(
-      "ksph::dist::h", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(int i, double& v) { v += math::log(static_cast<double>(h(i))); }, s);
-  return s;
-}
-}  // namespace detail
-
 // Several ranks: the domains are cut again when one rank holds more than this
 // times the mean work (parallel/work_model.hpp).
 inline constexpr double kRecutImbalance = 1.1;
@@ -384,10 +370,8 @@ class Simulation {
     const Comm& comm = dist_->comm();
     const double sum_log = detail::log_sum(ps_.scalar(Scalar::SmoothingLength), static_cast<int>(ps_.size()));
     const long n_total = comm.sum(static_cast<long>(ps_.size()));
-    double typical = std::exp(comm.sum(sum_log) / std::max(1L, n_total));
-    if (!std::isfinite(typical) || !(typical > 0.0)) typical = 1.0;
-    const CellGrid<Dim> grid =
-        force_cell_grid<Dim, K, Space>(box_, typical, static_cast<std::size_t>(n_total), opt_);
+    const CellGrid<Dim> grid = force_cell_grid<Dim, K, Space>(
+        box_, typical_h_from(comm.sum(sum_log), n_total), static_cast<std::size_t>(n_total), opt_);
     using Support = typename ForceRecipe<Dim, K, Space, Shapes>::SupportRadius;
     std::vector<double> support, widths, needed;  // per domain cell
     std::vector<int> cells;                       // per owned particle, until the first gathering
