@@ -199,17 +199,23 @@ TEST(ForceShapes, ConductivitySwitchSumsMatchBruteForce2DIad) {
 // The force grid's coarse cells (sim/force_recipe.hpp): on CPUs with adaptive h
 // wide enough that a row of cells across the support's diameter holds
 // kRowParticles particles, never narrower than the support R; 1D and a fixed h keep R.
+// The force grid of n particles at typical h in the periodic unit box, on the host.
 template <int Dim, class K>
-double force_width(double eta, SmoothingMode mode, int side) {
+CellGrid<Dim> unit_box_force_grid(double h, SmoothingMode mode, double eta, std::size_t n) {
   Box<Dim> b;
   for (int d = 0; d < Dim; ++d) b.lo[d] = 0, b.extent[d] = 1, b.periodic[d] = true;
   PhysicsOptions o;
   o.eta = eta;
   o.smoothing = mode;
-  const double h = eta / side;
+  return force_cell_grid<Dim, K, Kokkos::DefaultHostExecutionSpace>(b, h, n, o);
+}
+
+// The coarse cell width of a lattice of side^Dim particles at h = eta / side.
+template <int Dim, class K>
+double force_width(double eta, SmoothingMode mode, int side) {
   std::size_t n = 1;
   for (int d = 0; d < Dim; ++d) n *= side;
-  return force_cell_grid<Dim, K, Kokkos::DefaultHostExecutionSpace>(b, h, n, o).width;
+  return unit_box_force_grid<Dim, K>(eta / side, mode, eta, n).width;
 }
 
 TEST(ForceShapes, CoarseCellsHoldTheRowsParticles) {
@@ -249,14 +255,7 @@ TEST(ForceShapes, CoarseCellsHoldTheRowsParticles) {
 // neighbours to widen: R = 1/16) and the widened width.
 template <int Dim, class K>
 void expect_one_count_around(double h, SmoothingMode mode, double eta, std::size_t n) {
-  Box<Dim> b;
-  for (int d = 0; d < Dim; ++d) b.lo[d] = 0, b.extent[d] = 1, b.periodic[d] = true;
-  PhysicsOptions o;
-  o.eta = eta;
-  o.smoothing = mode;
-  const auto grid = [&](double s) {
-    return force_cell_grid<Dim, K, Kokkos::DefaultHostExecutionSpace>(b, h * s, n, o);
-  };
+  const auto grid = [&](double s) { return unit_box_force_grid<Dim, K>(h * s, mode, eta, n); };
   const auto mid = grid(1.0);
   for (double s : {1.0 - 1e-13, 1.0 + 1e-13})
     for (int d = 0; d < Dim; ++d)
