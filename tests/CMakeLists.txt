@@ -16,6 +16,7 @@ ksph_test(test_force_shapes)
 ksph_test(test_cell_list)
 ksph_test(test_domain_map)
 ksph_test(test_particle_records)
+ksph_test(test_particle_set)
 
 # Bitwise reproducibility: the same digest with 1 and 2 OpenMP threads.
 kokkos_check(DEVICES OPENMP RETURN_VALUE _ksph_has_openmp)

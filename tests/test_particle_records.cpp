@@ -20,27 +20,7 @@ using Space = Kokkos::DefaultExecutionSpace;
 constexpr int kDim = 3;
 constexpr int kN = 5;
 
-// Every attribute ksph knows, each particle's values distinct.
-ParticleSet<kDim, Space> filled_particles() {
-  FieldSet fields;
-  for (int f = 0; f < kScalarCount; ++f) fields.add(static_cast<Scalar>(f));
-  for (int f = 0; f < kVectorCount; ++f) fields.add(static_cast<Vector>(f));
-  test::Points<kDim> pts;
-  for (int i = 0; i < kN; ++i) pts.push_back({0.1 * i, 0.2 + 0.1 * i, 0.3 + 0.1 * i});
-  auto ps = test::make_particles<kDim, Space>(pts, fields);
-  for (int f = 0; f < kScalarCount; ++f) {
-    auto v = Kokkos::create_mirror_view(ps.scalar(static_cast<Scalar>(f)));
-    for (int i = 0; i < kN; ++i) v(i) = static_cast<Real>(1 + f + 0.25 * i);
-    Kokkos::deep_copy(ps.scalar(static_cast<Scalar>(f)), v);
-  }
-  for (Vector w : {Vector::Velocity, Vector::Acceleration}) {
-    auto v = Kokkos::create_mirror_view(ps.vector(w));
-    for (int i = 0; i < kN; ++i)
-      for (int d = 0; d < kDim; ++d) v(i, d) = static_cast<Real>(-1 - static_cast<int>(w) - d - 0.5 * i);
-    Kokkos::deep_copy(ps.vector(w), v);
-  }
-  return ps;
-}
+ParticleSet<kDim, Space> filled_particles() { return test::filled_particles<kDim, Space>(kN); }
 
 // Rows of particles 0..kN-1 unpacked into a copy of ps grown by kN (slots kN..2kN-1).
 ParticleSet<kDim, Space> round_trip(const ParticleSet<kDim, Space>& ps, const FieldSet* sent) {
@@ -103,4 +83,31 @@ TEST(ParticleRecords, GhostRecordsCarryTheirAttributesAndLeaveTheRestNaN) {
       EXPECT_TRUE(std::isnan(ao[kN + k]));
     }
   }
+}
+
+TEST(ParticleRecords, RowsUnpackIntoListedSlots) {
+  using Records = ParticleRecords<kDim, Space>;
+  const auto ps = filled_particles();
+  RecordBuffer<Space> buf("buf", kN, Records::columns(ps));
+  IndexView<Space> idx("idx", kN), at("at", kN);
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<Space>(0, kN), KOKKOS_LAMBDA(int k) {
+        idx(k) = k;
+        at(k) = (2 * k) % kN;  // row k into slot 2k mod kN: every slot once (kN odd)
+      });
+  Records::pack(ps, idx, kN, buf);
+  ParticleSet<kDim, Space> out;
+  out.copy_from(ps);
+  Records::unpack(out, buf, 0, kN, nullptr, at);
+  const auto ha = test::to_host(at);
+  for (int f = 0; f < kScalarCount; ++f) {
+    const auto a = host_scalar(ps, static_cast<Scalar>(f)), b = host_scalar(out, static_cast<Scalar>(f));
+    for (int k = 0; k < kN; ++k) EXPECT_EQ(b[ha(k)], a[k]) << kScalarNames[f];
+  }
+  for (int d = 0; d < kDim; ++d) {
+    const auto a = host_component(ps, Vector::Position, d), b = host_component(out, Vector::Position, d);
+    for (int k = 0; k < kN; ++k) EXPECT_EQ(b[ha(k)], a[k]);
+  }
+  const auto ia = host_ids(ps), ib = host_ids(out);
+  for (int k = 0; k < kN; ++k) EXPECT_EQ(ib[ha(k)], ia[k]);
 }

@@ -79,6 +79,30 @@ ParticleSet<Dim, Space> make_particles(const Points<Dim>& pts, FieldSet fields =
   return ps;
 }
 
+// n particles with every attribute ksph knows, each particle's values distinct.
+template <int Dim, class Space>
+ParticleSet<Dim, Space> filled_particles(int n) {
+  FieldSet fields;
+  for (int f = 0; f < kScalarCount; ++f) fields.add(static_cast<Scalar>(f));
+  for (int f = 0; f < kVectorCount; ++f) fields.add(static_cast<Vector>(f));
+  Points<Dim> pts(n);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < Dim; ++d) pts[i][d] = 0.1 * d + 0.1 * i;
+  auto ps = make_particles<Dim, Space>(pts, fields);
+  for (int f = 0; f < kScalarCount; ++f) {
+    auto v = Kokkos::create_mirror_view(ps.scalar(static_cast<Scalar>(f)));
+    for (int i = 0; i < n; ++i) v(i) = static_cast<Real>(1 + f + 0.25 * i);
+    Kokkos::deep_copy(ps.scalar(static_cast<Scalar>(f)), v);
+  }
+  for (Vector w : {Vector::Velocity, Vector::Acceleration}) {
+    auto v = Kokkos::create_mirror_view(ps.vector(w));
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < Dim; ++d) v(i, d) = static_cast<Real>(-1 - static_cast<int>(w) - d - 0.5 * i);
+    Kokkos::deep_copy(ps.vector(w), v);
+  }
+  return ps;
+}
+
 template <class View>
 auto to_host(const View& v) {
   auto h = Kokkos::create_mirror_view(v);

@@ -4,6 +4,9 @@
 // component) per vector attribute, a unique 64-bit id per particle. Attributes
 // not in the FieldSet are never allocated. Views hold kViewPad zeroed entries
 // past the last particle (see core/types.hpp); size() is the particle count.
+// Slots can also be added in front (push_front), so that a rank's ghosts that
+// sort before its own particles arrive there instead of moving every one of them.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <stdexcept>
@@ -127,32 +130,38 @@ class ParticleSet {
     detail::move_rows<Space>(ids_, dst, src, count);
   }
 
-  // Room before the Views must grow (resize() beyond it reallocates).
-  std::size_t capacity() const { return ids_.extent(0) >= kViewPad ? ids_.extent(0) - kViewPad : 0; }
+  // Room before the Views must grow (resize() or push_front() beyond it reallocates).
+  std::size_t capacity() const { return extent_ >= kViewPad ? extent_ - kViewPad : 0; }
+  // Slots push_front() can add without reallocating (beside capacity()).
+  std::size_t front_room() const { return front_; }
+
+  // g new slots 0..g-1 in front (their values unset): slot s becomes s + g and
+  // keeps its memory, so no particle moves. A vector component's new slots
+  // take the unused tail of the component before it. Reallocates (with room
+  // for a quarter more) when the front room or the capacity is short.
+  void push_front(std::size_t g) {
+    if (g == 0) return;
+    const std::size_t need = n_ + g;
+    if (g > front_ || need > capacity()) regrow(need > capacity() ? need + need / 4 : capacity(), g + g / 4);
+    front_ -= g;
+    n_ += g;
+    expose();
+  }
+  // Drops slots 0..g-1 (at most what push_front added since): slot s becomes s - g.
+  void pop_front(std::size_t g) {
+    if (g == 0) return;
+    if (g > n_ || front_ + g > room_)
+      throw std::logic_error("ParticleSet::pop_front: more slots than push_front added");
+    front_ += g;
+    n_ -= g;
+    expose();
+  }
 
   // Sets the particle count to n, keeping the first min(n, size()) particles;
   // the Views grow (to a quarter more than asked) only past their capacity.
   // The kViewPad entries past the last particle are zeroed again.
   void resize(std::size_t n) {
-    if (n > capacity()) {
-      ParticleSet bigger;
-      bigger.fields_ = fields_;
-      bigger.allocate(n + n / 4);
-      const std::pair<std::size_t, std::size_t> keep(0, n_);
-      for (int f = 0; f < kScalarCount; ++f)
-        if (fields_.has(static_cast<Scalar>(f)))
-          Kokkos::deep_copy(Kokkos::subview(bigger.scalars_[f], keep), Kokkos::subview(scalars_[f], keep));
-      for (int d = 0; d < Dim; ++d)
-        Kokkos::deep_copy(Kokkos::subview(bigger.position_, keep, d), Kokkos::subview(position_, keep, d));
-      for (int f = 0; f < kVectorCount; ++f)
-        if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
-          for (int d = 0; d < Dim; ++d)
-            Kokkos::deep_copy(Kokkos::subview(bigger.vectors_[f], keep, d),
-                              Kokkos::subview(vectors_[f], keep, d));
-      Kokkos::deep_copy(Kokkos::subview(bigger.ids_, keep), Kokkos::subview(ids_, keep));
-      bigger.scratch_ = scratch_;
-      *this = bigger;
-    }
+    if (n > capacity()) regrow(n + n / 4, front_);
     n_ = n;
     const std::pair<std::size_t, std::size_t> pad(n, n + kViewPad);
     for (int f = 0; f < kScalarCount; ++f)
@@ -164,20 +173,22 @@ class ParticleSet {
     Kokkos::deep_copy(Kokkos::subview(ids_, pad), ParticleId(0));
   }
 
-  // Makes this a deep copy of `o`, allocating only when the size or fields differ.
+  // Makes this a deep copy of `o`, allocating only when the fields or the storage's shape differ.
   void copy_from(const ParticleSet& o) {
-    if (n_ != o.n_ || !(fields_ == o.fields_) || capacity() != o.capacity()) {
+    if (!(fields_ == o.fields_) || extent_ != o.extent_ || room_ != o.room_) {
       fields_ = o.fields_;
-      allocate(o.capacity());
-      n_ = o.n_;
+      allocate(o.capacity(), o.room_);
     }
     for (int f = 0; f < kScalarCount; ++f)
-      if (fields_.has(static_cast<Scalar>(f))) Kokkos::deep_copy(scalars_[f], o.scalars_[f]);
-    Kokkos::deep_copy(position_, o.position_);
+      if (fields_.has(static_cast<Scalar>(f))) Kokkos::deep_copy(scalar_store_[f], o.scalar_store_[f]);
+    Kokkos::deep_copy(position_store_, o.position_store_);
     for (int f = 0; f < kVectorCount; ++f)
       if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
-        Kokkos::deep_copy(vectors_[f], o.vectors_[f]);
-    Kokkos::deep_copy(ids_, o.ids_);
+        Kokkos::deep_copy(vector_store_[f], o.vector_store_[f]);
+    Kokkos::deep_copy(id_store_, o.id_store_);
+    n_ = o.n_;
+    front_ = o.front_;
+    expose();
   }
 
  private:
@@ -186,22 +197,81 @@ class ParticleSet {
                            "' is used but was not allocated for this run");
   }
 
-  void allocate(std::size_t n) {
+  // Storage: one buffer per attribute. Slot s of a scalar (or id) sits at
+  // buffer index front_ + s, component d of a vector at front_ + d * extent_ + s:
+  // the Views handed out start at front_ and are extent_ long, so moving
+  // front_ down adds slots in front without moving any value. room_ (front_'s
+  // largest value) extra entries keep the last component inside its buffer.
+  void allocate(std::size_t n, std::size_t room = 0) {
     n_ = n;
+    extent_ = padded(n);
+    room_ = front_ = room;
     for (int f = 0; f < kScalarCount; ++f)
-      if (fields_.has(static_cast<Scalar>(f))) scalars_[f] = Scalars(std::string(kScalarNames[f]), padded(n));
-    position_ = Coords(std::string(kVectorNames[static_cast<int>(Vector::Position)]), padded(n));
+      scalar_store_[f] = fields_.has(static_cast<Scalar>(f))
+                             ? Store<Real>(std::string(kScalarNames[f]), extent_ + room_)
+                             : Store<Real>();
+    position_store_ =
+        Store<Coord>(std::string(kVectorNames[static_cast<int>(Vector::Position)]), Dim * extent_ + room_);
     for (int f = 0; f < kVectorCount; ++f)
-      if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
-        vectors_[f] = Vectors(std::string(kVectorNames[f]), padded(n));
-    ids_ = Ids("ParticleIDs", padded(n));
+      vector_store_[f] = f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f))
+                             ? Store<Real>(std::string(kVectorNames[f]), Dim * extent_ + room_)
+                             : Store<Real>();
+    id_store_ = Store<ParticleId>("ParticleIDs", extent_ + room_);
+    expose();
   }
 
+  // The Views for the current front_ (a vector's View is unmanaged: its
+  // buffer, kept here, owns the memory).
+  void expose() {
+    const std::pair<std::size_t, std::size_t> slots(front_, front_ + extent_);
+    for (int f = 0; f < kScalarCount; ++f)
+      scalars_[f] =
+          scalar_store_[f].extent(0) ? Scalars(Kokkos::subview(scalar_store_[f], slots)) : Scalars();
+    position_ = Coords(position_store_.data() + front_, extent_);
+    for (int f = 0; f < kVectorCount; ++f)
+      vectors_[f] =
+          vector_store_[f].extent(0) ? Vectors(vector_store_[f].data() + front_, extent_) : Vectors();
+    ids_ = Ids(Kokkos::subview(id_store_, slots));
+  }
+
+  // New storage for at least `n` slots and `ahead` free slots in front, with
+  // slots 0..size()-1 copied (those push_front added can still be popped).
+  void regrow(std::size_t n, std::size_t ahead) {
+    ParticleSet bigger;
+    bigger.fields_ = fields_;
+    bigger.allocate(std::max(n, n_), ahead + (room_ - front_));
+    bigger.front_ = ahead;
+    bigger.expose();
+    const std::pair<std::size_t, std::size_t> keep(0, n_);
+    for (int f = 0; f < kScalarCount; ++f)
+      if (fields_.has(static_cast<Scalar>(f)))
+        Kokkos::deep_copy(Kokkos::subview(bigger.scalars_[f], keep), Kokkos::subview(scalars_[f], keep));
+    for (int d = 0; d < Dim; ++d)
+      Kokkos::deep_copy(Kokkos::subview(bigger.position_, keep, d), Kokkos::subview(position_, keep, d));
+    for (int f = 0; f < kVectorCount; ++f)
+      if (f != static_cast<int>(Vector::Position) && fields_.has(static_cast<Vector>(f)))
+        for (int d = 0; d < Dim; ++d)
+          Kokkos::deep_copy(Kokkos::subview(bigger.vectors_[f], keep, d),
+                            Kokkos::subview(vectors_[f], keep, d));
+    Kokkos::deep_copy(Kokkos::subview(bigger.ids_, keep), Kokkos::subview(ids_, keep));
+    bigger.n_ = n_;
+    bigger.scratch_ = scratch_;
+    *this = bigger;
+  }
+
+  template <class T>
+  using Store = Kokkos::View<T*, typename Space::memory_space>;
+
   std::size_t n_ = 0;
+  std::size_t extent_ = 0, room_ = 0, front_ = 0;
   FieldSet fields_;
+  std::array<Store<Real>, kScalarCount> scalar_store_;
+  Store<Coord> position_store_;
+  std::array<Store<Real>, kVectorCount> vector_store_;  // the Position slot stays empty
+  Store<ParticleId> id_store_;
   std::array<Scalars, kScalarCount> scalars_;
   Coords position_;
-  std::array<Vectors, kVectorCount> vectors_;  // the Position slot stays empty
+  std::array<Vectors, kVectorCount> vectors_;
   Ids ids_;
   Kokkos::View<double*, typename Space::memory_space> scratch_;
 };

@@ -7,8 +7,9 @@
 //   migrate      after a drift: particles whose domain cell belongs to
 //                another rank move there with every attribute
 //   rebalance    a new cut when one rank holds too much of the work
-//   add_ghosts   owned particles first, ghosts after (whole records): each
-//                particle within the halo width of another rank's cells
+//   add_ghosts   ghosts beside the owned particles (whole records): each
+//                particle within the halo width of another rank's cells;
+//                those that sort before the owned ones go in front of them
 //   locate       after the cell list reordered the particles: where the
 //                owned particles, the sent ones and the ghosts now sit
 //   refresh      the ghosts take their owners' new values of some fields
@@ -21,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "neighbors/cell_grid.hpp"
 #include "neighbors/pair_contract.hpp"
 #include "parallel/comm.hpp"
 #include "parallel/domain_map.hpp"
@@ -64,20 +66,20 @@ void map_through(const IndexView<Space>& where, const IndexView<Space>& in, int 
   const bool listed = in.extent(0) > 0;
   Kokkos::parallel_for(
       "ksph::dist::map", Kokkos::RangePolicy<Space>(0, count),
-      KOKKOS_LAMBDA(int k) { out(k) = where(listed ? in(k) : first + k); });
+      KOKKOS_LAMBDA(int k) { out(k) = where(first + (listed ? in(k) : k)); });
 }
-// After a reorder (perm(s): the particle slot s held before; the first n_own
-// were owned), in one scan: where(i), the slot particle i went to; flag(s), 1 for
-// an owned particle; before(s), the owned ones in slots 0..s-1 (n + 1 entries);
-// order, the owned slots ascending, then the ghosts' ascending.
+// After a reorder (perm(s): the particle slot s held before; slots front ..
+// front + n_own - 1 were owned), in one scan: where(i), the slot particle i went
+// to; flag(s), 1 for an owned particle; before(s), the owned ones in slots
+// 0..s-1 (n + 1 entries); order, the owned slots ascending, then the ghosts' ascending.
 template <class Space>
-void locate_slots(const IndexView<Space>& perm, int n, int n_own, const IndexView<Space>& where,
+void locate_slots(const IndexView<Space>& perm, int n, int front, int n_own, const IndexView<Space>& where,
                   const IndexView<Space>& flag, const IndexView<Space>& before,
                   const IndexView<Space>& order) {
   Kokkos::parallel_scan(
       "ksph::dist::locate", Kokkos::RangePolicy<Space>(0, n + 1),
       KOKKOS_LAMBDA(int s, int& owned, bool final) {
-        const bool own = s < n && perm(s) < n_own;
+        const bool own = s < n && perm(s) >= front && perm(s) < front + n_own;
         if (final) {
           before(s) = owned;
           if (s < n) {
@@ -110,6 +112,59 @@ std::vector<double> host_due_points(const CoordView<Dim, Space>& x, int n, const
       });
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows);
   return std::vector<double>(h.data(), h.data() + static_cast<std::size_t>(count) * (Dim + 1));
+}
+// The cell a bin sorts a particle at p into (CellList::cell_of_particle's rule).
+template <int Dim>
+KOKKOS_INLINE_FUNCTION int sort_cell(const CellGrid<Dim>& g, const double (&p)[Dim]) {
+  int c[Dim];
+  for (int d = 0; d < Dim; ++d)
+    c[d] = g.coord(g.periodic[d] && p[d] >= g.lo[d] + g.extent[d] ? g.lo[d] : p[d], d);
+  return g.linear(c);
+}
+// Whether record row k sorts before (cell, id) = pivot in a bin on g (cells, then ids).
+template <int Dim, class Space>
+struct SortsBefore {
+  RecordBuffer<Space> rows;
+  CellGrid<Dim> g;
+  int cell;
+  ParticleId id;
+  KOKKOS_INLINE_FUNCTION bool operator()(int k) const {
+    double p[Dim];
+    for (int d = 0; d < Dim; ++d) p[d] = rows(k, 1 + d);
+    const int c = sort_cell(g, p);
+    return c < cell || (c == cell && bits_id(rows(k, 0)) < id);
+  }
+};
+// Slot i's (cell, id) in a bin on g.
+template <int Dim, class Space>
+std::pair<int, ParticleId> sort_key(const CoordView<Dim, Space>& x, const IdView<Space>& ids, int i,
+                                    const CellGrid<Dim>& g) {
+  Kokkos::View<long[2], typename Space::memory_space> key("ksph::dist::key");
+  Kokkos::parallel_for(
+      "ksph::dist::key", Kokkos::RangePolicy<Space>(0, 1), KOKKOS_LAMBDA(int) {
+        double p[Dim];
+        for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
+        key(0) = sort_cell(g, p);
+        key(1) = static_cast<long>(ids(i));
+      });
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), key);
+  return {static_cast<int>(h(0)), static_cast<ParticleId>(h(1))};
+}
+// Slots for count arriving rows: in front (0.., in arrival order) those that
+// sort before the pivot, the others after the n_own owned slots. Returns how many go in front.
+template <int Dim, class Space>
+int place_rows(const SortsBefore<Dim, Space>& before, int count, int n_own, const IndexView<Space>& dest) {
+  int front = 0;
+  Kokkos::parallel_reduce(
+      "ksph::dist::front_count", Kokkos::RangePolicy<Space>(0, count),
+      KOKKOS_LAMBDA(int k, int& f) { f += before(k) ? 1 : 0; }, front);
+  Kokkos::parallel_scan(
+      "ksph::dist::place", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k, int& f, bool final) {
+        const bool ahead = before(k);
+        if (final) dest(k) = ahead ? f : front + n_own + (k - f);
+        f += ahead ? 1 : 0;
+      });
+  return front;
 }
 }  // namespace detail
 
@@ -275,14 +330,18 @@ class Distribution {
   }
 
   // Ghosts: every owned particle within widths[c] (per axis) of another rank's
-  // domain cell c goes there; they arrive after the owned ones. With a region,
+  // domain cell c goes there. They arrive after the owned ones or, with the
+  // grid the next bin sorts on (order), those that sort before the owned
+  // particles' middle one in front of them: the bin then moves only the owned
+  // particles among ghosts, not the whole block behind them. With a region,
   // only of the region's cells (and `rings` largest widths around them): the other
   // cells hold no active particle, and what their particles compute is not used.
   // sent: the attributes a ghost carries (null: all; the others arrive NaN);
   // cells: the owned particles' domain cells as largest_support() gave them, if no
   // particle moved since (null: found here).
   void add_ghosts(Particles& ps, const std::vector<double>& widths, const ActiveRegion* region = nullptr,
-                  const FieldSet* sent = nullptr, const std::vector<int>* cells = nullptr) {
+                  const FieldSet* sent = nullptr, const std::vector<int>* cells = nullptr,
+                  const CellGrid<Dim>* order = nullptr) {
     n_own_ = static_cast<int>(ps.size());
     map_.set_halo_widths(widths, comm_.rank());
     HaloLists<Dim> narrow;
@@ -315,8 +374,17 @@ class Distribution {
     RecordBuffer<Space> arrived;
     send_idx_ = detail::to_device<Space>(send_, "ksph::dist::send");  // packed here, refreshed later
     n_ghost_ = exchange(ps, send_idx_, static_cast<int>(send_.size()), rows_to_, arrived, rows_from_, sent);
+    n_front_ = 0;
+    if (order && n_ghost_ > 0 && n_own_ > 0) {
+      const auto pivot = detail::sort_key<Dim, Space>(ps.position(), ps.ids(), n_own_ / 2, *order);
+      grow(ghost_dest_, n_ghost_, "ksph::dist::ghost_dest");
+      n_front_ = detail::place_rows<Dim, Space>({arrived, *order, pivot.first, pivot.second}, n_ghost_,
+                                                n_own_, ghost_dest_);
+    }
+    ps.push_front(n_front_);
     ps.resize(n_own_ + n_ghost_);
-    if (n_ghost_) Records::unpack(ps, arrived, n_own_, n_ghost_, sent);
+    if (n_ghost_)
+      Records::unpack(ps, arrived, n_own_, n_ghost_, sent, n_front_ ? ghost_dest_ : IndexView<Space>());
     has_ghosts_ = true;
     located_ = false;
     ghost_rows_ += n_ghost_;
@@ -332,9 +400,12 @@ class Distribution {
     grow(ghost_slots_, n_ghost_, "ksph::dist::ghost_slots");
     grow(owned_flag_, n, "ksph::dist::owned_flag");
     grow(owned_before_, n + 1, "ksph::dist::owned_before");
-    detail::locate_slots<Space>(perm, n, n_own_, where_, owned_flag_, owned_before_, owned_slots_);
-    detail::map_through<Space>(where_, send_idx_, 0, static_cast<int>(send_.size()), send_slots_);
-    detail::map_through<Space>(where_, IndexView<Space>(), n_own_, n_ghost_, ghost_slots_);
+    detail::locate_slots<Space>(perm, n, n_front_, n_own_, where_, owned_flag_, owned_before_, owned_slots_);
+    detail::map_through<Space>(where_, send_idx_, n_front_, static_cast<int>(send_.size()), send_slots_);
+    if (n_front_)
+      detail::map_through<Space>(where_, ghost_dest_, 0, n_ghost_, ghost_slots_);
+    else
+      detail::map_through<Space>(where_, IndexView<Space>(), n_own_, n_ghost_, ghost_slots_);
     located_ = true;
   }
   // slot -> 1 where this rank owns the particle, 0 for a ghost (after locate()).
@@ -374,23 +445,29 @@ class Distribution {
     refresh(columns);
   }
 
-  // Back to the owned particles: the owned ones beyond the first n_own slots
-  // move into the ghosts' slots below it (the next cell list sorts them by id,
-  // so their order changes no result; a whole reorder cost a copy of every attribute).
+  // Back to the owned particles: the owned ones outside the slots the owned
+  // block had (front .. front + n_own - 1) move into the ghosts' slots inside it
+  // (the next cell list sorts them by id, so their order changes no result; a
+  // whole reorder cost a copy of every attribute), and the front slots go.
   void drop_ghosts(Particles& ps) {
     if (!has_ghosts_) return;
     if (located_) {
-      // owned_slots_: the owned slots ascending, then the ghosts' ascending; the m owned
-      // slots >= n_own are the last of the first list, the m ghost slots < n_own the first of the second
-      int owned_below = 0;
-      Kokkos::deep_copy(owned_below, Kokkos::subview(owned_before_, n_own_));
-      const int m = n_own_ - owned_below;
+      // owned_slots_: the owned slots ascending, then the ghosts' ascending. The a owned
+      // slots below the block are the first of the first list, the b above it its last;
+      // the a + b ghost slots inside the block follow the front - a ghosts below it.
+      int below = 0, below_end = 0;
+      Kokkos::deep_copy(below, Kokkos::subview(owned_before_, n_front_));
+      Kokkos::deep_copy(below_end, Kokkos::subview(owned_before_, n_front_ + n_own_));
+      const int a = below, b = n_own_ - below_end, holes = n_own_ + n_front_ - a;
       using Range = std::pair<int, int>;
-      ps.move_rows(Kokkos::subview(owned_slots_, Range(n_own_, n_own_ + m)),
-                   Kokkos::subview(owned_slots_, Range(n_own_ - m, n_own_)), m);
+      ps.move_rows(Kokkos::subview(owned_slots_, Range(holes, holes + a)),
+                   Kokkos::subview(owned_slots_, Range(0, a)), a);
+      ps.move_rows(Kokkos::subview(owned_slots_, Range(holes + a, holes + a + b)),
+                   Kokkos::subview(owned_slots_, Range(n_own_ - b, n_own_)), b);
     }
+    ps.pop_front(n_front_);
     ps.resize(n_own_);
-    n_ghost_ = 0;
+    n_ghost_ = n_front_ = 0;
     has_ghosts_ = located_ = false;
   }
 
@@ -503,12 +580,13 @@ class Distribution {
 
   const Comm& comm_;
   DomainMap<Dim, Space> map_;
-  int n_own_ = 0, n_ghost_ = 0;
+  int n_own_ = 0, n_ghost_ = 0, n_front_ = 0;  // n_front_: ghosts in front of the owned block
   bool has_ghosts_ = false, located_ = false;
   std::vector<int> send_;
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_, owned_before_;
-  Store out_store_, in_store_;  // message buffers (buffer())
+  IndexView<Space> ghost_dest_;  // the slot each arriving ghost took (when some went in front)
+  Store out_store_, in_store_;   // message buffers (buffer())
   long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, halo_boxes_left_out_ = 0, recuts_ = 0;
   long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;

@@ -112,16 +112,18 @@ struct ParticleRecords {
         });
   }
 
-  // Particles first..first+count-1 from rows 0..count-1 of buf (ps already
-  // holds them). The attributes the records left out become NaN: whatever
-  // reads one of them gives NaN, not a value left over from another particle.
+  // Particles first..first+count-1 (or at(0..count-1) where given) from rows
+  // 0..count-1 of buf (ps already holds them). The attributes the records left
+  // out become NaN: whatever reads one of them gives NaN, not a value left over
+  // from another particle.
   static void unpack(const Particles& ps, const RecordBuffer<Space>& buf, int first, int count,
-                     const FieldSet* sent = nullptr) {
+                     const FieldSet* sent = nullptr, const IndexView<Space>& at = IndexView<Space>()) {
     const Columns c = columns_of(ps, sent);
     const Real nan = std::numeric_limits<Real>::quiet_NaN();
+    const bool listed = at.extent(0) > 0;
     Kokkos::parallel_for(
         "ksph::records::unpack", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
-          const int i = first + k;
+          const int i = listed ? at(k) : first + k;
           c.ids[i] = detail::bits_id(buf(k, 0));
           for (int d = 0; d < Dim; ++d) c.coord[d][i] = buf(k, 1 + d);
           for (int r = 0; r < c.n_real; ++r) c.real[r][i] = static_cast<Real>(buf(k, 1 + Dim + r));

@@ -385,7 +385,7 @@ class Simulation {
       {
         auto scope = times_.time(Phase::Exchange);
         const FieldSet sent = ghost_record_fields();
-        dist_->add_ghosts(ps_, widths, region, &sent, first ? &cells : nullptr);
+        dist_->add_ghosts(ps_, widths, region, &sent, first ? &cells : nullptr, &grid);
       }
       forces_.bin(ps_, box_, opt_, times_, &grid);
       dist_->locate(forces_.cells().permutation());
