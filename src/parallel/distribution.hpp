@@ -151,18 +151,27 @@ std::pair<int, ParticleId> sort_key(const CoordView<Dim, Space>& x, const IdView
   return {static_cast<int>(h(0)), static_cast<ParticleId>(h(1))};
 }
 // Slots for count arriving rows: in front (0.., in arrival order) those that
-// sort before the pivot, the others after the n_own owned slots. Returns how many go in front.
+// sort before the pivot, the others after the n_own owned slots. Returns how
+// many go in front. (The rows are read once, into ahead; the scan and the back
+// rows' slots, which wait for the count, read only that.)
 template <int Dim, class Space>
-int place_rows(const SortsBefore<Dim, Space>& before, int count, int n_own, const IndexView<Space>& dest) {
+int place_rows(const SortsBefore<Dim, Space>& before, int count, int n_own, const IndexView<Space>& ahead,
+               const IndexView<Space>& dest) {
+  Kokkos::parallel_for(
+      "ksph::dist::sorts_before", Kokkos::RangePolicy<Space>(0, count),
+      KOKKOS_LAMBDA(int k) { ahead(k) = before(k) ? 1 : 0; });
   int front = 0;
-  Kokkos::parallel_reduce(
-      "ksph::dist::front_count", Kokkos::RangePolicy<Space>(0, count),
-      KOKKOS_LAMBDA(int k, int& f) { f += before(k) ? 1 : 0; }, front);
   Kokkos::parallel_scan(
-      "ksph::dist::place", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k, int& f, bool final) {
-        const bool ahead = before(k);
-        if (final) dest(k) = ahead ? f : front + n_own + (k - f);
-        f += ahead ? 1 : 0;
+      "ksph::dist::place", Kokkos::RangePolicy<Space>(0, count),
+      KOKKOS_LAMBDA(int k, int& f, bool final) {
+        if (final) dest(k) = ahead(k) ? f : -1 - (k - f);
+        f += ahead(k);
+      },
+      front);
+  const int back = front + n_own;
+  Kokkos::parallel_for(
+      "ksph::dist::place_back", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
+        if (dest(k) < 0) dest(k) = back - 1 - dest(k);
       });
   return front;
 }
@@ -378,8 +387,9 @@ class Distribution {
     if (order && n_ghost_ > 0 && n_own_ > 0) {
       const auto pivot = detail::sort_key<Dim, Space>(ps.position(), ps.ids(), n_own_ / 2, *order);
       grow(ghost_dest_, n_ghost_, "ksph::dist::ghost_dest");
+      grow(ghost_ahead_, n_ghost_, "ksph::dist::ghost_ahead");
       n_front_ = detail::place_rows<Dim, Space>({arrived, *order, pivot.first, pivot.second}, n_ghost_,
-                                                n_own_, ghost_dest_);
+                                                n_own_, ghost_ahead_, ghost_dest_);
     }
     ps.push_front(n_front_);
     ps.resize(n_own_ + n_ghost_);
@@ -585,8 +595,8 @@ class Distribution {
   std::vector<int> send_;
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_, owned_before_;
-  IndexView<Space> ghost_dest_;  // the slot each arriving ghost took (when some went in front)
-  Store out_store_, in_store_;   // message buffers (buffer())
+  IndexView<Space> ghost_dest_, ghost_ahead_;  // the slot each arriving ghost took (when some went in front)
+  Store out_store_, in_store_;                 // message buffers (buffer())
   long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, halo_boxes_left_out_ = 0, recuts_ = 0;
   long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;
