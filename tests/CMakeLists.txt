@@ -108,7 +108,7 @@ set_tests_properties(switches.what_each_switch_does PROPERTIES LABELS "fast" TIM
 if(KSPH_ENABLE_MPI)
   add_executable(mpi_check mpi_check.cpp)
   target_link_libraries(mpi_check PRIVATE ksph_core)
-  foreach(case neighbours neighbours_walls neighbours_slab pair_census sod1d sod1d_steps shear2d iad2d blast2d_iad_steps sedov3d sedov3d_steps
+  foreach(case neighbours neighbours_walls neighbours_slab pair_census front_ghosts sod1d sod1d_steps shear2d iad2d blast2d_iad_steps sedov3d sedov3d_steps
            sedov3d_offcentre_steps flow1d clump1d contact1d)
     add_test(NAME mpi.${case} COMMAND ${KSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.py
                                       $<TARGET_FILE:mpi_check> ${MPIEXEC_EXECUTABLE} ${case})

@@ -26,6 +26,11 @@ using namespace ksph;
 
 namespace {
 
+template <class View>
+auto test_host(const View& v) {
+  return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+}
+
 template <int Dim>
 void jitter_velocities(InitialConditions<Dim>& ic, double sigma, unsigned seed) {
   std::mt19937_64 rng(seed);
@@ -262,9 +267,73 @@ int pair_census(const std::string& out) {
   return 0;
 }
 
+// Ghosts that sort before a rank's own particles arrive in front of them
+// (add_ghosts given the bin's grid), so the bin moves only the owned particles
+// among ghosts. Placed after them all, on a rank whose ghosts sort first it
+// moved every owned particle. On 2 ranks (the cut is a plane across z, the
+// bin's slowest axis) it fails when the front placement moves more than a
+// third of a rank's particles, or when no rank's ghosts sort first (a test of
+// nothing). On 3 ranks the cuts are Morton staircases: ghosts and owned
+// particles interleave along the cell order, and the counts are only printed.
+int front_ghosts(const std::string& out) {
+  using K = CubicSpline<3>;
+  using Space = Kokkos::DefaultExecutionSpace;
+  Box<3> b;
+  b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};
+  const auto ic = make_uniform_box<3>(b, 20, 1.0, 1.0, Placement::Jittered, 0.3, 7, 1.2348);
+  PhysicsOptions o;
+  o.eta = 1.2348;
+  const Comm& comm = Comm::world();
+  // owned particles the bin moves, after one bin without ghosts put them in cell order
+  auto owned_moved = [&](bool in_front, int& owned) {
+    ParticleSet<3, Space> ps = upload<3, Space>(ic, o);
+    Distribution<3, Space> dist(comm, b);
+    dist.keep_owned(ps);
+    double hmax = 0.0;
+    for (double v : host_scalar(ps, Scalar::SmoothingLength)) hmax = std::max(hmax, v);
+    hmax = comm.max(hmax);
+    const CellGrid<3> grid = force_cell_grid<3, K, Space>(b, hmax, ic.size(), o);
+    CellList<3, Space> cells;
+    cells.build(grid, ps.position(), ps.size(), ps.ids());
+    ps.reorder(cells.permutation());
+    const double width = 1.1 * K::radius * hmax + grid.width;
+    dist.add_ghosts(ps, std::vector<double>(dist.map().cells(), width), nullptr, nullptr, nullptr,
+                    in_front ? &grid : nullptr);
+    cells.build(grid, ps.position(), ps.size(), ps.ids());
+    dist.locate(cells.permutation());
+    const auto perm = test_host(cells.permutation());
+    const auto flag = test_host(dist.owned_flags());
+    long moved = 0;
+    for (std::size_t s = 0; s < ps.size(); ++s) moved += flag(s) && perm(s) != static_cast<int>(s);
+    owned = dist.owned_count();
+    return moved;
+  };
+  int owned = 0;
+  const long behind = owned_moved(false, owned), ahead = owned_moved(true, owned);
+  std::printf(
+      "rank %d: %d owned; the bin moves %ld of them with the ghosts after them, %ld with those that "
+      "sort first in front\n",
+      comm.rank(), owned, behind, ahead);
+  const long worst_behind = comm.max(behind), too_many = comm.sum(static_cast<long>(3 * ahead > owned));
+  std::ofstream(out) << worst_behind << "\n";
+  if (comm.size() != 2) return 0;
+  if (worst_behind * 2 < owned) {
+    std::fprintf(stderr,
+                 "mpi_check: no rank's ghosts sort before its own particles: the case tests nothing\n");
+    return 1;
+  }
+  if (too_many) {
+    std::fprintf(stderr,
+                 "mpi_check: with ghosts in front the bin still moves over a third of the particles\n");
+    return 1;
+  }
+  return 0;
+}
+
 int run_case(const std::string& name, const std::string& out) {
   PhysicsOptions o;
   if (name == "pair_census") return pair_census(out);
+  if (name == "front_ghosts") return front_ghosts(out);
   if (name == "neighbours") {  // periodic box, jittered, adaptive h
     Box<3> b;
     b.lo = {0, 0, 0}, b.extent = {1, 1, 1}, b.periodic = {true, true, true};

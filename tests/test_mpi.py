@@ -2,7 +2,7 @@
 """Distributed runs: `test_mpi.py MPI_CHECK MPIEXEC CASE`.
 
 Runs tests/mpi_check.cpp's CASE on 1, 2 and 3 ranks (one thread each). For
-"neighbours*" and "pair_census" every run must pass its own brute-force check. For the others the
+"neighbours*", "pair_census" and "front_ghosts" every run must pass its own check. For the others the
 particles (matched by id) on 2 and 3 ranks must equal the 1-rank run bit for
 bit, and so must the totals (mass, energy, momentum): ownership must not change
 the answer.
@@ -41,7 +41,7 @@ with tempfile.TemporaryDirectory() as tmp:
     outs = {r: os.path.join(tmp, f"np{r}.bin") for r in (1, 2, 3)}
     for r in (1, 2, 3):
         run(r, outs[r])
-    if case.startswith("neighbours") or case == "pair_census":
+    if case.startswith("neighbours") or case in ("pair_census", "front_ghosts"):
         print(f"OK: {case}: its brute-force check passed on 1, 2 and 3 ranks")
         sys.exit(0)
     h1, s1 = load(outs[1])
