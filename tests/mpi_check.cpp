@@ -270,11 +270,12 @@ int pair_census(const std::string& out) {
 // Ghosts that sort before a rank's own particles arrive in front of them
 // (add_ghosts given the bin's grid), so the bin moves only the owned particles
 // among ghosts. Placed after them all, on a rank whose ghosts sort first it
-// moved every owned particle. On 2 ranks (the cut is a plane across z, the
-// bin's slowest axis) it fails when the front placement moves more than a
-// third of a rank's particles, or when no rank's ghosts sort first (a test of
-// nothing). On 3 ranks the cuts are Morton staircases: ghosts and owned
-// particles interleave along the cell order, and the counts are only printed.
+// moved every owned particle. Counted at the second bin with ghosts (the
+// steady state of a run: the first bin sorted the owned particles among the
+// ghosts). Fails when, over all ranks, the front placement moves more than
+// two thirds of what the placement after them moves; on 2 ranks (the cut is a
+// plane across z, the bin's slowest axis) also when it moves more than a third
+// of a rank's particles; and when no rank's ghosts sort first (a test of nothing).
 int front_ghosts(const std::string& out) {
   using K = CubicSpline<3>;
   using Space = Kokkos::DefaultExecutionSpace;
@@ -284,7 +285,7 @@ int front_ghosts(const std::string& out) {
   PhysicsOptions o;
   o.eta = 1.2348;
   const Comm& comm = Comm::world();
-  // owned particles the bin moves, after one bin without ghosts put them in cell order
+  // owned particles the second bin with ghosts moves (one bin without ghosts put them in cell order)
   auto owned_moved = [&](bool in_front, int& owned) {
     ParticleSet<3, Space> ps = upload<3, Space>(ic, o);
     Distribution<3, Space> dist(comm, b);
@@ -297,14 +298,19 @@ int front_ghosts(const std::string& out) {
     cells.build(grid, ps.position(), ps.size(), ps.ids());
     ps.reorder(cells.permutation());
     const double width = 1.1 * K::radius * hmax + grid.width;
-    dist.add_ghosts(ps, std::vector<double>(dist.map().cells(), width), nullptr, nullptr, nullptr,
-                    in_front ? &grid : nullptr);
-    cells.build(grid, ps.position(), ps.size(), ps.ids());
-    dist.locate(cells.permutation());
-    const auto perm = test_host(cells.permutation());
-    const auto flag = test_host(dist.owned_flags());
     long moved = 0;
-    for (std::size_t s = 0; s < ps.size(); ++s) moved += flag(s) && perm(s) != static_cast<int>(s);
+    for (int round = 0; round < 2; ++round) {
+      if (round) dist.drop_ghosts(ps);
+      dist.add_ghosts(ps, std::vector<double>(dist.map().cells(), width), nullptr, nullptr, nullptr,
+                      in_front ? &grid : nullptr);
+      cells.build(grid, ps.position(), ps.size(), ps.ids());
+      dist.locate(cells.permutation());
+      const auto perm = test_host(cells.permutation());
+      const auto flag = test_host(dist.owned_flags());
+      moved = 0;
+      for (std::size_t s = 0; s < ps.size(); ++s) moved += flag(s) && perm(s) != static_cast<int>(s);
+      ps.reorder(cells.permutation());
+    }
     owned = dist.owned_count();
     return moved;
   };
@@ -315,16 +321,17 @@ int front_ghosts(const std::string& out) {
       "sort first in front\n",
       comm.rank(), owned, behind, ahead);
   const long worst_behind = comm.max(behind), too_many = comm.sum(static_cast<long>(3 * ahead > owned));
-  std::ofstream(out) << worst_behind << "\n";
-  if (comm.size() != 2) return 0;
+  const long all_behind = comm.sum(behind), all_ahead = comm.sum(ahead);
+  std::ofstream(out) << all_behind << " " << all_ahead << "\n";
+  if (comm.size() == 1) return 0;
   if (worst_behind * 2 < owned) {
     std::fprintf(stderr,
                  "mpi_check: no rank's ghosts sort before its own particles: the case tests nothing\n");
     return 1;
   }
-  if (too_many) {
-    std::fprintf(stderr,
-                 "mpi_check: with ghosts in front the bin still moves over a third of the particles\n");
+  if (3 * all_ahead > 2 * all_behind || (comm.size() == 2 && too_many)) {
+    std::fprintf(stderr, "mpi_check: with ghosts in front the bin moves %ld owned particles (%ld without)\n",
+                 all_ahead, all_behind);
     return 1;
   }
   return 0;
