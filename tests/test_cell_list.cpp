@@ -190,6 +190,40 @@ TYPED_TEST(CellListTest, ReorderOfTheMovedSlotsMatchesTheWholePermutation) {
   }
 }
 
+// CellGrid::cell_of (what the ghost placement compares) is the cell the bin
+// puts a particle in, also on the upper face of a periodic axis (the lower
+// face's cell) and of a wall axis (the last cell).
+TYPED_TEST(CellListTest, CellOfAPointIsTheCellTheBinSortsItInto) {
+  constexpr int D = TypeParam::dim;
+  using S = typename TypeParam::space;
+  for (bool periodic : {true, false}) {
+    const auto box = box_of<D>(0.0, 1.0, periodic);
+    std::array<double, D> hi;
+    hi.fill(1.0);
+    auto pts = random_points<D>(500, box.lo, hi, 5);
+    for (int d = 0; d < D; ++d) {  // on the upper face along d
+      auto p = pts[d];
+      p[d] = 1.0;
+      pts.push_back(p);
+    }
+    auto ps = make_particles<D, S>(pts);
+    const auto grid = make_cell_grid(box, 0.1, pts.size());
+    CellList<D, S> cells;
+    cells.build(grid, ps.position(), ps.size());
+    const auto cell = to_host(cells.cell_index());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      double p[D];
+      for (int d = 0; d < D; ++d) p[d] = pts[i][d];
+      ASSERT_EQ(grid.cell_of(p), cell(i)) << "point " << i << (periodic ? ", periodic" : ", walls");
+    }
+    for (int d = 0; d < D; ++d) {
+      int c[D];
+      grid.coords(cell(pts.size() - D + d), c);
+      EXPECT_EQ(c[d], periodic ? 0 : grid.n[d] - 1) << "upper face along " << d;
+    }
+  }
+}
+
 TYPED_TEST(CellListTest, UnrequestedAttributesAreNotAllocated) {
   constexpr int D = TypeParam::dim;
   using S = typename TypeParam::space;

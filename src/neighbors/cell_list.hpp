@@ -103,15 +103,16 @@ class CellList {
     }
   }
 
-  // The cell of particle i (the upper face of a periodic axis is moved to its lower face).
+  // The cell of particle i (CellGrid::cell_of; a position on the upper face of
+  // a periodic axis is moved to the lower face, where its cell is).
   KOKKOS_INLINE_FUNCTION static int cell_of_particle(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x,
                                                      int i) {
-    int c[Dim];
+    double p[Dim];
     for (int d = 0; d < Dim; ++d) {
       if (g.periodic[d] && x(i, d) >= g.lo[d] + g.extent[d]) x(i, d) = g.lo[d];
-      c[d] = g.coord(x(i, d), d);
+      p[d] = x(i, d);
     }
-    return g.linear(c);
+    return g.cell_of(p);
   }
 
   // Chunk ch's particles [b, e) in count and scatter: kRun of them for a CPU thread (runs), one for a GPU's.

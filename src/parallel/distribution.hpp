@@ -113,14 +113,6 @@ std::vector<double> host_due_points(const CoordView<Dim, Space>& x, int n, const
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows);
   return std::vector<double>(h.data(), h.data() + static_cast<std::size_t>(count) * (Dim + 1));
 }
-// The cell a bin sorts a particle at p into (CellList::cell_of_particle's rule).
-template <int Dim>
-KOKKOS_INLINE_FUNCTION int sort_cell(const CellGrid<Dim>& g, const double (&p)[Dim]) {
-  int c[Dim];
-  for (int d = 0; d < Dim; ++d)
-    c[d] = g.coord(g.periodic[d] && p[d] >= g.lo[d] + g.extent[d] ? g.lo[d] : p[d], d);
-  return g.linear(c);
-}
 // Whether record row k sorts before (cell, id) = pivot in a bin on g (cells, then ids).
 template <int Dim, class Space>
 struct SortsBefore {
@@ -131,20 +123,21 @@ struct SortsBefore {
   KOKKOS_INLINE_FUNCTION bool operator()(int k) const {
     double p[Dim];
     for (int d = 0; d < Dim; ++d) p[d] = rows(k, 1 + d);
-    const int c = sort_cell(g, p);
+    const int c = g.cell_of(p);
     return c < cell || (c == cell && bits_id(rows(k, 0)) < id);
   }
 };
-// Slot i's (cell, id) in a bin on g.
+// Slot i's (cell, id) in a bin on g (key: room for the two).
+template <class Space>
+using SortKeyView = Kokkos::View<long[2], typename Space::memory_space>;
 template <int Dim, class Space>
 std::pair<int, ParticleId> sort_key(const CoordView<Dim, Space>& x, const IdView<Space>& ids, int i,
-                                    const CellGrid<Dim>& g) {
-  Kokkos::View<long[2], typename Space::memory_space> key("ksph::dist::key");
+                                    const CellGrid<Dim>& g, const SortKeyView<Space>& key) {
   Kokkos::parallel_for(
       "ksph::dist::key", Kokkos::RangePolicy<Space>(0, 1), KOKKOS_LAMBDA(int) {
         double p[Dim];
         for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
-        key(0) = sort_cell(g, p);
+        key(0) = g.cell_of(p);
         key(1) = static_cast<long>(ids(i));
       });
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), key);
@@ -385,7 +378,7 @@ class Distribution {
     n_ghost_ = exchange(ps, send_idx_, static_cast<int>(send_.size()), rows_to_, arrived, rows_from_, sent);
     n_front_ = 0;
     if (order && n_ghost_ > 0 && n_own_ > 0) {
-      const auto pivot = detail::sort_key<Dim, Space>(ps.position(), ps.ids(), n_own_ / 2, *order);
+      const auto pivot = detail::sort_key<Dim, Space>(ps.position(), ps.ids(), n_own_ / 2, *order, key_);
       grow(ghost_dest_, n_ghost_, "ksph::dist::ghost_dest");
       grow(ghost_ahead_, n_ghost_, "ksph::dist::ghost_ahead");
       n_front_ = detail::place_rows<Dim, Space>({arrived, *order, pivot.first, pivot.second}, n_ghost_,
@@ -597,6 +590,7 @@ class Distribution {
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_, owned_before_;
   IndexView<Space> ghost_dest_, ghost_ahead_;  // the slot each arriving ghost took (when some went in front)
   Store out_store_, in_store_;                 // message buffers (buffer())
+  detail::SortKeyView<Space> key_{"ksph::dist::key"};  // the pivot's (cell, id)
   long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, halo_boxes_left_out_ = 0, recuts_ = 0;
   long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;
