@@ -448,6 +448,27 @@ class Distribution {
     refresh(columns);
   }
 
+  // The other way: each ghost's v (one value per slot, after locate()) goes
+  // back to its owner, who keeps the largest of its own and those of its ghosts
+  // (a max: the same whatever the order of arrival).
+  void return_max(const IndexView<Space>& v) {
+    const int sent = static_cast<int>(send_.size());
+    const RecordBuffer<Space> out = buffer(out_store_, n_ghost_, 1, "ksph::dist::out");
+    const auto ghosts = ghost_slots_;
+    Kokkos::parallel_for(
+        "ksph::dist::pack_back", Kokkos::RangePolicy<Space>(0, n_ghost_),
+        KOKKOS_LAMBDA(int k) { out(k, 0) = v(ghosts(k)); });
+    const RecordBuffer<Space> in = buffer(in_store_, sent, 1, "ksph::dist::in");
+    transfer(out, rows_from_, in, rows_to_, 1);
+    const auto owners = send_slots_;
+    Kokkos::parallel_for(
+        "ksph::dist::unpack_back", Kokkos::RangePolicy<Space>(0, sent), KOKKOS_LAMBDA(int k) {
+          const int got = static_cast<int>(in(k, 0));
+          auto& mine = v(owners(k));
+          if (got > mine) Kokkos::atomic_fetch_max(&mine, got);  // a particle may be a ghost on several ranks
+        });
+  }
+
   // Back to the owned particles: the owned ones outside the slots the owned
   // block had (front .. front + n_own - 1) move into the ghosts' slots inside it
   // (the next cell list sorts them by id, so their order changes no result; a

@@ -28,6 +28,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -189,6 +190,10 @@ class BlockTimeline {
     int count = 0;          // this rank's particles
     const Comm* comm = nullptr;
     bool count_it = true;
+    // Given: due ghosts do not walk; the owners of the due ones walk them, and
+    // this hands each ghost's wake level (per slot) to its owner, who keeps the
+    // largest (Distribution::return_max).
+    std::function<void(const IndexView<Space>&)> return_wakes;
   };
   const ActiveSet<Space>& select_active(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells,
                                         double kernel_radius, Tick next, int gap,
@@ -219,7 +224,10 @@ class BlockTimeline {
     }
     // the limiter runs unless every particle (of every rank) is due
     const bool wakes = gap > 0 && (own.comm ? own.comm->any(due_here < own.count) : due < n);
-    if (wakes) wake_neighbours(ps, cells, kernel_radius, due, gap);
+    if (wakes) {
+      wake_neighbours(ps, cells, kernel_radius, due, gap, own.return_wakes ? owned : IndexView<Space>());
+      if (own.return_wakes) own.return_wakes(wake_);
+    }
     if (wakes || owned.extent(0)) {
       Kokkos::parallel_scan(
           "ksph::bins::active", Kokkos::RangePolicy<Space>(0, n),
@@ -247,8 +255,9 @@ class BlockTimeline {
   // largest such bound (an integer max, so the result does not depend on the
   // order of the atomics). A j that reaches i only with its own larger support
   // is woken a substep later, when the front is within i's support.
+  // walkers: where given, only the due particles flagged in it walk.
   void wake_neighbours(const ParticleSet<Dim, Space>& ps, const CellList<Dim, Space>& cells,
-                       double kernel_radius, int due, int gap) {
+                       double kernel_radius, int due, int gap, const IndexView<Space>& walkers) {
     const CellGrid<Dim> g = cells.grid();
     const auto offsets = cells.offsets();
     const auto x = ps.position();
@@ -273,7 +282,7 @@ class BlockTimeline {
         "ksph::bins::wake", Kokkos::RangePolicy<Space>(0, due), KOKKOS_LAMBDA(int k) {
           const int i = list(k);
           const int level = static_cast<int>(bin(i)) - gap;
-          if (level <= 0) return;
+          if (level <= 0 || (walkers.extent(0) && !walkers(i))) return;
           double xi[Dim];
           for (int d = 0; d < Dim; ++d) xi[d] = x(i, d);
           const double radius = R * static_cast<double>(h(i));

@@ -218,7 +218,8 @@ class Simulation {
     const ActiveSet<Space> active = evaluate_distributed(
         [&](bool first) {
           auto scope = times_.time(Phase::Integrate);
-          const Own own{dist_->owned_flags(), dist_->owned_count(), &dist_->comm(), first};
+          const Own own{dist_->owned_flags(), dist_->owned_count(), &dist_->comm(), first,
+                        [&](const IndexView<Space>& wake) { dist_->return_max(wake); }};
           return timeline_.select_active(ps_, forces_.cells(), K::radius, next, opt_.limiter_gap(), own);
         },
         [&] { return timeline_.step_taken(ps_, next); }, &region);
