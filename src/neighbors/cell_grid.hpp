@@ -41,11 +41,15 @@ struct CellGrid {
     const double c = math::floor((x - lo[d]) * inv_cell[d]);
     return c < 0.0 ? 0 : (c >= n[d] ? n[d] - 1 : static_cast<int>(c));
   }
-  // The cell a bin sorts a point into: on a periodic axis the upper face is
-  // the lower face (the same point's image), so it goes to the first cell.
+  // A position along axis d as the bin sees it: on a periodic axis the upper
+  // face is the lower face (the same point's image).
+  KOKKOS_INLINE_FUNCTION double on_grid(double x, int d) const {
+    return periodic[d] && x >= lo[d] + extent[d] ? lo[d] : x;
+  }
+  // The cell a bin sorts a point into.
   KOKKOS_INLINE_FUNCTION int cell_of(const double (&p)[Dim]) const {
     int c[Dim];
-    for (int d = 0; d < Dim; ++d) c[d] = coord(periodic[d] && p[d] >= lo[d] + extent[d] ? lo[d] : p[d], d);
+    for (int d = 0; d < Dim; ++d) c[d] = coord(on_grid(p[d], d), d);
     return linear(c);
   }
   // Axis 0 runs fastest, so the cells adjacent along x are neighbours in memory.

@@ -103,16 +103,17 @@ class CellList {
     }
   }
 
-  // The cell of particle i (CellGrid::cell_of; a position on the upper face of
-  // a periodic axis is moved to the lower face, where its cell is).
+  // The cell of particle i, CellGrid::cell_of's (a position on the upper face
+  // of a periodic axis is moved to the lower face, where its cell is).
   KOKKOS_INLINE_FUNCTION static int cell_of_particle(const CellGrid<Dim>& g, const CoordView<Dim, Space>& x,
                                                      int i) {
-    double p[Dim];
+    int c[Dim];
     for (int d = 0; d < Dim; ++d) {
-      if (g.periodic[d] && x(i, d) >= g.lo[d] + g.extent[d]) x(i, d) = g.lo[d];
-      p[d] = x(i, d);
+      const double xd = x(i, d), on = g.on_grid(xd, d);
+      if (on != xd) x(i, d) = on;
+      c[d] = g.coord(on, d);
     }
-    return g.cell_of(p);
+    return g.linear(c);
   }
 
   // Chunk ch's particles [b, e) in count and scatter: kRun of them for a CPU thread (runs), one for a GPU's.
