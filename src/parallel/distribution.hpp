@@ -8,11 +8,14 @@
 //                another rank move there with every attribute
 //   rebalance    a new cut when one rank holds too much of the work
 //   add_ghosts   ghosts beside the owned particles (whole records): each
-//                particle within the halo width of another rank's cells;
-//                those that sort before the owned ones go in front of them
+//                particle within the halo width of another rank's cells
+//                (picked on the device); those that sort before the owned
+//                ones go in front of them
 //   locate       after the cell list reordered the particles: where the
 //                owned particles, the sent ones and the ghosts now sit
 //   refresh      the ghosts take their owners' new values of some fields
+//   return_max   the other way: the owners keep the largest of their ghosts'
+//                values (the limiter's wake levels)
 //   drop_ghosts  back to the owned particles
 //
 // Messages are rows of doubles (parallel/comm.hpp); rows keep the
@@ -31,9 +34,9 @@
 namespace ksph {
 
 namespace detail {
-// The domain cell of particles 0..count-1, on the host.
+// The domain cell of particles 0..count-1.
 template <int Dim, class Space>
-std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, const DomainGrid<Dim>& g) {
+IndexView<Space> domain_cells(const CoordView<Dim, Space>& x, int count, const DomainGrid<Dim>& g) {
   IndexView<Space> c(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::cell"), std::max(1, count));
   Kokkos::parallel_for(
       "ksph::dist::domain_cell", Kokkos::RangePolicy<Space>(0, count), KOKKOS_LAMBDA(int k) {
@@ -41,7 +44,12 @@ std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, co
         for (int d = 0; d < Dim; ++d) p[d] = x(k, d);
         c(k) = g.cell(p);
       });
-  auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c);
+  return c;
+}
+// The same on the host.
+template <int Dim, class Space>
+std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, const DomainGrid<Dim>& g) {
+  auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), domain_cells<Dim, Space>(x, count, g));
   return std::vector<int>(hc.data(), hc.data() + count);
 }
 // Particles (weights empty) or their weights per domain cell.
@@ -127,6 +135,81 @@ struct SortsBefore {
     return c < cell || (c == cell && bits_id(rows(k, 0)) < id);
   }
 };
+// The halo lists (HaloLists) in device memory, for the kernel that picks the ghosts.
+template <int Dim, class Space>
+struct DeviceHalo {
+  IndexView<Space> offsets, rank, first, last, box_cells;
+  Kokkos::View<double*, typename Space::memory_space> boxes, widths;
+
+  // Copies h in, into the Views of the last copy where they are large enough
+  // (the halo changes every gathering; fresh allocations cost page faults).
+  void upload(const HaloLists<Dim>& h) {
+    std::vector<int> r, f, l;
+    for (const auto& t : h.targets) r.push_back(t.rank), f.push_back(t.first), l.push_back(t.last);
+    fill(offsets, h.offsets, "ksph::dist::halo_offsets");
+    fill(rank, r, "ksph::dist::halo_rank");
+    fill(first, f, "ksph::dist::halo_first");
+    fill(last, l, "ksph::dist::halo_last");
+    fill(box_cells, h.box_cells, "ksph::dist::halo_box_cells");
+    fill(boxes, h.boxes, "ksph::dist::halo_boxes");
+    fill(widths, h.widths, "ksph::dist::halo_widths");
+  }
+  template <class V, class T>
+  static void fill(V& v, const std::vector<T>& values, const char* name) {
+    if (v.extent(0) < std::max<std::size_t>(1, values.size()))
+      v = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
+            std::max<std::size_t>(1, values.size() + values.size() / 4));
+    auto h = Kokkos::create_mirror_view(v);
+    for (std::size_t k = 0; k < values.size(); ++k) h(k) = values[k];
+    Kokkos::deep_copy(v, h);
+  }
+  // HaloLists::within for the target of rank r among the targets of domain cell c, if any.
+  KOKKOS_INLINE_FUNCTION bool near(int c, int r, const double (&x)[Dim]) const {
+    for (int k = offsets(c); k < offsets(c + 1); ++k) {
+      if (rank(k) != r) continue;
+      for (int b = first(k); b < last(k); ++b) {
+        const double width = widths(box_cells(b));
+        bool in = true;
+        for (int d = 0; d < Dim && in; ++d)
+          in = x[d] >= boxes(2 * Dim * b + d) - width && x[d] <= boxes(2 * Dim * b + Dim + d) + width;
+        if (in) return true;
+      }
+      return false;  // one target per rank and cell
+    }
+    return false;
+  }
+};
+// Appends to `out` (from slot `at`, grown as needed, contents kept) the owned
+// particles 0..n-1 (domain cell cell(i)) within the halo of rank r, ascending;
+// returns how many. The halo test runs once per particle (into flags), the
+// scan over the flags reads only those: a scan may call its body twice.
+template <int Dim, class Space>
+int pick_ghosts_for(const DeviceHalo<Dim, Space>& halo, const CoordView<Dim, Space>& x,
+                    const IndexView<Space>& cell, int n, int r, const IndexView<Space>& flags,
+                    IndexView<Space>& out, int at) {
+  Kokkos::parallel_for(
+      "ksph::dist::near_rank", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+        double p[Dim];
+        for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
+        flags(i) = halo.near(cell(i), r, p) ? 1 : 0;
+      });
+  const int need = at + std::max(1, n);  // at most every particle
+  if (!out.data())
+    out = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::send"), need + n / 4);
+  else if (static_cast<int>(out.extent(0)) < need)
+    Kokkos::resize(out, need + n / 4);
+  const auto dest = out;
+  int count = 0;
+  Kokkos::parallel_scan(
+      "ksph::dist::pick_ghosts", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int i, int& k, bool final) {
+        if (!flags(i)) return;
+        if (final) dest(at + k) = i;
+        ++k;
+      },
+      count);
+  return count;
+}
 // Slot i's (cell, id) in a bin on g (key: room for the two).
 template <class Space>
 using SortKeyView = Kokkos::View<long[2], typename Space::memory_space>;
@@ -304,7 +387,7 @@ class Distribution {
   // domain cell, in the order of `of` (for the next add_ghosts). One pass for both.
   template <class Support>
   std::vector<double> largest_support(const Particles& ps, const ActiveSet<Space>& of, const Support& support,
-                                      std::vector<int>* cells = nullptr) const {
+                                      IndexView<Space>* cells = nullptr) const {
     Kokkos::View<double*, Space> most("ksph::dist::support", map_.cells());
     IndexView<Space> c(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::cell"),
                        cells ? std::max(1, of.count) : 0);
@@ -321,10 +404,7 @@ class Distribution {
           auto& m = most(cell);
           if (s > m) Kokkos::atomic_fetch_max(&m, s);  // max: the same whatever the order
         });
-    if (cells) {
-      auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c);
-      cells->assign(hc.data(), hc.data() + of.count);
-    }
+    if (cells) *cells = c;
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), most);
     std::vector<double> per_cell(h.data(), h.data() + map_.cells());
     comm_.max(per_cell);
@@ -342,7 +422,7 @@ class Distribution {
   // cells: the owned particles' domain cells as largest_support() gave them, if no
   // particle moved since (null: found here).
   void add_ghosts(Particles& ps, const std::vector<double>& widths, const ActiveRegion* region = nullptr,
-                  const FieldSet* sent = nullptr, const std::vector<int>* cells = nullptr,
+                  const FieldSet* sent = nullptr, const IndexView<Space>* cells = nullptr,
                   const CellGrid<Dim>* order = nullptr) {
     n_own_ = static_cast<int>(ps.size());
     map_.set_halo_widths(widths, comm_.rank());
@@ -354,28 +434,24 @@ class Distribution {
       halo_boxes_left_out_ += static_cast<long>(map_.halo().box_cells.size() - narrow.box_cells.size());
     }
     const HaloLists<Dim>& halo = region ? narrow : map_.halo();
-    std::vector<int> found;
-    if (!cells) found = cells_of(ps, n_own_);
-    const std::vector<int>& hc = cells ? *cells : found;
-    const auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.position());
-    std::vector<std::vector<int>> to(comm_.size());
-    for (int i = 0; i < n_own_; ++i) {
-      const int c = hc[i];
-      if (halo.offsets[c] == halo.offsets[c + 1]) continue;
-      double xi[Dim];
-      for (int d = 0; d < Dim; ++d) xi[d] = hx(i, d);
-      for (int k = halo.offsets[c]; k < halo.offsets[c + 1]; ++k)
-        if (halo.within(halo.targets[k], xi)) to[halo.targets[k].rank].push_back(i);
-    }
-    send_.clear();
+    const IndexView<Space> cell =
+        cells ? *cells : detail::domain_cells<Dim, Space>(ps.position(), n_own_, map_.grid());
+    // per rank near this one, a pass over the owned particles on the device (in rank
+    // order, ascending within each): packed here, refreshed later
+    device_halo_.upload(halo);
+    std::vector<char> near(comm_.size(), 0);
+    for (const auto& t : halo.targets) near[t.rank] = 1;
     rows_to_.assign(comm_.size(), 0);
+    n_send_ = 0;
+    grow(near_flags_, n_own_, "ksph::dist::near_flags");
     for (int r = 0; r < comm_.size(); ++r) {
-      rows_to_[r] = static_cast<long>(to[r].size());
-      send_.insert(send_.end(), to[r].begin(), to[r].end());
+      if (!near[r]) continue;
+      rows_to_[r] = detail::pick_ghosts_for<Dim, Space>(device_halo_, ps.position(), cell, n_own_, r,
+                                                        near_flags_, send_idx_, n_send_);
+      n_send_ += static_cast<int>(rows_to_[r]);
     }
     RecordBuffer<Space> arrived;
-    send_idx_ = detail::to_device<Space>(send_, "ksph::dist::send");  // packed here, refreshed later
-    n_ghost_ = exchange(ps, send_idx_, static_cast<int>(send_.size()), rows_to_, arrived, rows_from_, sent);
+    n_ghost_ = exchange(ps, send_idx_, n_send_, rows_to_, arrived, rows_from_, sent);
     n_front_ = 0;
     if (order && n_ghost_ > 0 && n_own_ > 0) {
       const auto pivot = detail::sort_key<Dim, Space>(ps.position(), ps.ids(), n_own_ / 2, *order, key_);
@@ -399,12 +475,12 @@ class Distribution {
     const int n = n_own_ + n_ghost_;
     grow(where_, n, "ksph::dist::where");
     grow(owned_slots_, n, "ksph::dist::owned");
-    grow(send_slots_, static_cast<int>(send_.size()), "ksph::dist::send_slots");
+    grow(send_slots_, n_send_, "ksph::dist::send_slots");
     grow(ghost_slots_, n_ghost_, "ksph::dist::ghost_slots");
     grow(owned_flag_, n, "ksph::dist::owned_flag");
     grow(owned_before_, n + 1, "ksph::dist::owned_before");
     detail::locate_slots<Space>(perm, n, n_front_, n_own_, where_, owned_flag_, owned_before_, owned_slots_);
-    detail::map_through<Space>(where_, send_idx_, n_front_, static_cast<int>(send_.size()), send_slots_);
+    detail::map_through<Space>(where_, send_idx_, n_front_, n_send_, send_slots_);
     if (n_front_)
       detail::map_through<Space>(where_, ghost_dest_, 0, n_ghost_, ghost_slots_);
     else
@@ -452,7 +528,7 @@ class Distribution {
   // back to its owner, who keeps the largest of its own and those of its ghosts
   // (a max: the same whatever the order of arrival).
   void return_max(const IndexView<Space>& v) {
-    const int sent = static_cast<int>(send_.size());
+    const int sent = n_send_;
     const RecordBuffer<Space> out = buffer(out_store_, n_ghost_, 1, "ksph::dist::out");
     const auto ghosts = ghost_slots_;
     Kokkos::parallel_for(
@@ -514,7 +590,7 @@ class Distribution {
 
   template <class Pack, class Unpack>
   void refresh_columns(int cols, const Pack& pack, const Unpack& unpack) {
-    const int sent = static_cast<int>(send_.size());
+    const int sent = n_send_;
     const RecordBuffer<Space> out = buffer(out_store_, sent, cols, "ksph::dist::out");
     pack(out, sent);
     const RecordBuffer<Space> in = buffer(in_store_, n_ghost_, cols, "ksph::dist::in");
@@ -606,12 +682,14 @@ class Distribution {
   DomainMap<Dim, Space> map_;
   int n_own_ = 0, n_ghost_ = 0, n_front_ = 0;  // n_front_: ghosts in front of the owned block
   bool has_ghosts_ = false, located_ = false;
-  std::vector<int> send_;
+  int n_send_ = 0;  // ghosts this rank sent (send_idx_'s first n_send_)
   std::vector<long> rows_to_, rows_from_, migrated_rows_;
   IndexView<Space> send_idx_, where_, owned_slots_, send_slots_, ghost_slots_, owned_flag_, owned_before_;
   IndexView<Space> ghost_dest_, ghost_ahead_;  // the slot each arriving ghost took (when some went in front)
   Store out_store_, in_store_;                 // message buffers (buffer())
   detail::SortKeyView<Space> key_{"ksph::dist::key"};  // the pivot's (cell, id)
+  detail::DeviceHalo<Dim, Space> device_halo_;         // the last gathering's halo lists
+  IndexView<Space> near_flags_;                        // per owned particle: in one rank's halo
   long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, halo_boxes_left_out_ = 0, recuts_ = 0;
   long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;

@@ -182,8 +182,8 @@ class BlockTimeline {
   // The particles that end a step at tick `next`: the due ones and, with the
   // limiter (gap > 0), their neighbours woken from steps more than 2^gap times
   // longer (gap 0: no limiter). Particles must be in
-  // cell order. Several ranks: `own` flags this rank's particles (ghosts wake
-  // them but are not active themselves); whether the limiter runs is decided
+  // cell order. Several ranks: `own` flags this rank's particles (ghosts are
+  // woken but not active themselves); whether the limiter runs is decided
   // over every rank; a repeated selection (own.count_it false) is not counted.
   struct Ownership {
     IndexView<Space> flag;  // empty: every particle is this rank's

@@ -10,9 +10,11 @@
 // force evaluation adds ghosts within the halo and refreshes them between its
 // phases, and the ghosts go again before the kick is closed. Under individual
 // steps the block, the next tick and whether the limiter runs are global; a
-// rank's ghosts wake its particles as their neighbours would on one rank, and
-// a substep gathers only the ghosts around the domain cells within a due
-// particle's support (where a particle may be active: Distribution::active_region).
+// due particle wakes its neighbours on its owner's rank, ghosts included, and
+// the ghosts' wake levels go back to their owners (Distribution::return_max),
+// so every particle is woken as on one rank; a substep gathers only the ghosts
+// around the domain cells within a due particle's support (where a particle
+// may be active: Distribution::active_region).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -199,7 +201,7 @@ class Simulation {
   }
 
   // Several ranks: each rank's due particles and the ones the limiter wakes
-  // (ghosts wake this rank's particles as neighbours would on one rank).
+  // (due particles anywhere wake this rank's particles as on one rank).
   void distributed_substep(Tick next) {
     {
       auto scope = times_.time(Phase::Exchange);
@@ -375,7 +377,7 @@ class Simulation {
         box_, typical_h_from(comm.sum(sum_log), n_total), static_cast<std::size_t>(n_total), opt_);
     using Support = typename ForceRecipe<Dim, K, Space, Shapes>::SupportRadius;
     std::vector<double> support, widths, needed;  // per domain cell
-    std::vector<int> cells;                       // per owned particle, until the first gathering
+    IndexView<Space> cells;                       // per owned particle, until the first gathering
     {
       auto scope = times_.time(Phase::Exchange);
       support = dist_->largest_support(ps_, ActiveSet<Space>::all(static_cast<int>(ps_.size())),
