@@ -1,12 +1,15 @@
 // The domain map's active region (src/parallel/domain_map.hpp): the cells
 // marked around a point and the cells a region's halo widens to, against brute
-// force over every cell, on periodic and walled axes.
+// force over every cell, on periodic and walled axes; the device ghost pick
+// (parallel/distribution.hpp) against the host halo lists.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include "parallel/distribution.hpp"
 #include "parallel/domain_map.hpp"
 
 using namespace ksph;
@@ -211,5 +214,60 @@ TEST(DomainMap, APointGoesWhereOneOfTheRanksCellsOwnWidthsReachesIt) {
     EXPECT_GT(sent, 0);
     EXPECT_GT(checked, sent);
     EXPECT_GT(by_own_width, 0) << "some points go only because a cell's own width is wider";
+  }
+}
+
+// The ghost pick lists, per rank near this one and in rank order, the owned
+// particles HaloLists::within sends there, ascending; with more nearby ranks
+// than one pass's flag bits (64 ranks, wide halos: 48 near the middle one) and with a few.
+TEST(DomainMap, TheGhostPickListsWhatTheHaloListsSend) {
+  using Space = Kokkos::DefaultHostExecutionSpace;
+  for (int ranks : {3, 64}) {
+    DomainMap<2, Space> map(unit_box(true, false), ranks);
+    map.cut(std::vector<double>(map.cells(), 1.0));
+    std::mt19937_64 rng(ranks);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<double> widths(map.cells());
+    for (double& v : widths) v = ranks == 64 ? 0.3 : 0.02 + 0.1 * unit(rng);
+    for (int me : {0, ranks / 2}) {
+      map.set_halo_widths(widths, me);
+      const auto& halo = map.halo();
+      const DomainGrid<2> g = map.grid();
+      std::vector<std::array<double, 2>> owned;
+      while (owned.size() < 3000) {
+        double x[2] = {unit(rng), unit(rng)};
+        if (map.owners()[g.cell(x)] == me) owned.push_back({x[0], x[1]});
+      }
+      const int n = static_cast<int>(owned.size());
+      CoordView<2, Space> x("x", n);
+      for (int i = 0; i < n; ++i) x(i, 0) = owned[i][0], x(i, 1) = owned[i][1];
+      const IndexView<Space> cell = detail::domain_cells<2, Space>(x, n, g);
+      detail::DeviceHalo<2, Space> device;
+      const std::vector<int> near = device.upload(halo);
+      detail::FlagView<Space> flags;
+      IndexView<Space> picked;
+      std::vector<long> rows(ranks, 0);
+      const int total = detail::pick_ghosts<2, Space>(device, near, x, cell, n, flags, picked, rows);
+      std::vector<std::vector<int>> to(ranks);  // brute force: every target of every particle's cell
+      for (int i = 0; i < n; ++i) {
+        const double p[2] = {x(i, 0), x(i, 1)};
+        const int c = cell(i);
+        for (int k = halo.offsets[c]; k < halo.offsets[c + 1]; ++k)
+          if (halo.within(halo.targets[k], p)) to[halo.targets[k].rank].push_back(i);
+      }
+      std::vector<int> expect;
+      std::vector<long> expect_rows(ranks, 0);
+      for (int r = 0; r < ranks; ++r) {
+        expect.insert(expect.end(), to[r].begin(), to[r].end());
+        expect_rows[r] = static_cast<long>(to[r].size());
+      }
+      ASSERT_EQ(total, static_cast<int>(expect.size())) << ranks << " ranks, rank " << me;
+      EXPECT_EQ(rows, expect_rows);
+      for (int k = 0; k < total; ++k) ASSERT_EQ(picked(k), expect[k]) << "slot " << k;
+      if (ranks == 64 && me == ranks / 2)
+        EXPECT_GT(near.size(), 32u) << "more nearby ranks than one pass's flag bits";
+      EXPECT_GT(total, 0);
+      EXPECT_LT(total, n * (ranks - 1)) << "not every particle goes everywhere";
+    }
   }
 }

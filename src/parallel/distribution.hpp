@@ -59,13 +59,22 @@ inline std::vector<double> cell_weights(const std::vector<int>& cells, const std
   for (std::size_t i = 0; i < cells.size(); ++i) w[cells[i]] += weights.empty() ? 1.0 : weights[i];
   return w;
 }
+// A host vector into a device View, in the View's own memory where it is large
+// enough (with room for a quarter more: sizes change every gathering, and a
+// fresh allocation costs page faults on the host).
+template <class V, class T>
+void fill(V& v, const std::vector<T>& values, const char* name) {
+  if (v.extent(0) < std::max<std::size_t>(1, values.size()))
+    v = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
+          std::max<std::size_t>(1, values.size() + values.size() / 4));
+  auto h = Kokkos::create_mirror_view(v);
+  for (std::size_t k = 0; k < values.size(); ++k) h(k) = values[k];
+  Kokkos::deep_copy(v, h);
+}
 template <class Space>
 IndexView<Space> to_device(const std::vector<int>& v, const char* name) {
-  IndexView<Space> d(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
-                     std::max<std::size_t>(1, v.size()));
-  auto h = Kokkos::create_mirror_view(d);
-  for (std::size_t k = 0; k < v.size(); ++k) h(k) = v[k];
-  Kokkos::deep_copy(d, h);
+  IndexView<Space> d;
+  fill(d, v, name);
   return d;
 }
 template <class Space>
@@ -135,80 +144,101 @@ struct SortsBefore {
     return c < cell || (c == cell && bits_id(rows(k, 0)) < id);
   }
 };
-// The halo lists (HaloLists) in device memory, for the kernel that picks the ghosts.
+// The halo lists (HaloLists) in device memory, for the kernel that picks the
+// ghosts; each target by its rank's slot among the ranks near this one (only
+// Views: kernels capture it).
 template <int Dim, class Space>
 struct DeviceHalo {
-  IndexView<Space> offsets, rank, first, last, box_cells;
+  static constexpr int slots_per_pass = 32;  // bits of a flag word
+  IndexView<Space> offsets, slot, first, last, box_cells;
   Kokkos::View<double*, typename Space::memory_space> boxes, widths;
 
-  // Copies h in, into the Views of the last copy where they are large enough
-  // (the halo changes every gathering; fresh allocations cost page faults).
-  void upload(const HaloLists<Dim>& h) {
-    std::vector<int> r, f, l;
-    for (const auto& t : h.targets) r.push_back(t.rank), f.push_back(t.first), l.push_back(t.last);
+  // Copies h in, into the Views of the last copy where they are large enough;
+  // returns the ranks near this one, ascending (slot s is rank [s]).
+  std::vector<int> upload(const HaloLists<Dim>& h) {
+    std::vector<int> ranks;
+    for (const auto& t : h.targets) ranks.push_back(t.rank);
+    std::sort(ranks.begin(), ranks.end());
+    ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
+    std::vector<int> s, f, l;
+    for (const auto& t : h.targets) {
+      s.push_back(static_cast<int>(std::lower_bound(ranks.begin(), ranks.end(), t.rank) - ranks.begin()));
+      f.push_back(t.first), l.push_back(t.last);
+    }
     fill(offsets, h.offsets, "ksph::dist::halo_offsets");
-    fill(rank, r, "ksph::dist::halo_rank");
+    fill(slot, s, "ksph::dist::halo_slot");
     fill(first, f, "ksph::dist::halo_first");
     fill(last, l, "ksph::dist::halo_last");
     fill(box_cells, h.box_cells, "ksph::dist::halo_box_cells");
     fill(boxes, h.boxes, "ksph::dist::halo_boxes");
     fill(widths, h.widths, "ksph::dist::halo_widths");
+    return ranks;
   }
-  template <class V, class T>
-  static void fill(V& v, const std::vector<T>& values, const char* name) {
-    if (v.extent(0) < std::max<std::size_t>(1, values.size()))
-      v = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
-            std::max<std::size_t>(1, values.size() + values.size() / 4));
-    auto h = Kokkos::create_mirror_view(v);
-    for (std::size_t k = 0; k < values.size(); ++k) h(k) = values[k];
-    Kokkos::deep_copy(v, h);
-  }
-  // HaloLists::within for the target of rank r among the targets of domain cell c, if any.
-  KOKKOS_INLINE_FUNCTION bool near(int c, int r, const double (&x)[Dim]) const {
+  // Bit s - base set: x (in domain cell c) is within the halo of slot s
+  // (HaloLists::within), for the slots base .. base + slots_per_pass - 1.
+  KOKKOS_INLINE_FUNCTION unsigned near(int c, int base, const double (&x)[Dim]) const {
+    unsigned bits = 0;
     for (int k = offsets(c); k < offsets(c + 1); ++k) {
-      if (rank(k) != r) continue;
-      for (int b = first(k); b < last(k); ++b) {
-        const double width = widths(box_cells(b));
-        bool in = true;
-        for (int d = 0; d < Dim && in; ++d)
-          in = x[d] >= boxes(2 * Dim * b + d) - width && x[d] <= boxes(2 * Dim * b + Dim + d) + width;
-        if (in) return true;
-      }
-      return false;  // one target per rank and cell
+      const int s = slot(k) - base;
+      if (s < 0 || s >= slots_per_pass) continue;
+      for (int b = first(k); b < last(k); ++b)
+        if (near_box<Dim>(&boxes(2 * Dim * b), widths(box_cells(b)), x)) {
+          bits |= 1u << s;
+          break;
+        }
     }
-    return false;
+    return bits;
   }
 };
-// Appends to `out` (from slot `at`, grown as needed, contents kept) the owned
-// particles 0..n-1 (domain cell cell(i)) within the halo of rank r, ascending;
-// returns how many. The halo test runs once per particle (into flags), the
-// scan over the flags reads only those: a scan may call its body twice.
+template <class Space>
+using FlagView = Kokkos::View<unsigned*, typename Space::memory_space>;
+// Lists in `out` (grown as needed) the owned particles 0..n-1 (domain cell
+// cell(i)) within the halo of each rank near this one: in rank order, ascending
+// within a rank (ranks: the slots' ranks, as upload() gave them); rows[r]: how
+// many for rank r; returns how many in all. One
+// halo test per particle (per 32 nearby ranks) into flag bits, then per rank a
+// scan over the flags: a scan may call its body twice.
 template <int Dim, class Space>
-int pick_ghosts_for(const DeviceHalo<Dim, Space>& halo, const CoordView<Dim, Space>& x,
-                    const IndexView<Space>& cell, int n, int r, const IndexView<Space>& flags,
-                    IndexView<Space>& out, int at) {
-  Kokkos::parallel_for(
-      "ksph::dist::near_rank", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
-        double p[Dim];
-        for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
-        flags(i) = halo.near(cell(i), r, p) ? 1 : 0;
-      });
-  const int need = at + std::max(1, n);  // at most every particle
-  if (!out.data())
-    out = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::send"), need + n / 4);
-  else if (static_cast<int>(out.extent(0)) < need)
-    Kokkos::resize(out, need + n / 4);
-  const auto dest = out;
-  int count = 0;
-  Kokkos::parallel_scan(
-      "ksph::dist::pick_ghosts", Kokkos::RangePolicy<Space>(0, n),
-      KOKKOS_LAMBDA(int i, int& k, bool final) {
-        if (!flags(i)) return;
-        if (final) dest(at + k) = i;
-        ++k;
-      },
-      count);
-  return count;
+int pick_ghosts(const DeviceHalo<Dim, Space>& halo, const std::vector<int>& ranks,
+                const CoordView<Dim, Space>& x, const IndexView<Space>& cell, int n, FlagView<Space>& flags,
+                IndexView<Space>& out, std::vector<long>& rows) {
+  if (static_cast<int>(flags.extent(0)) < std::max(1, n))
+    flags = FlagView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::near_flags"),
+                            std::max(1, n));
+  const auto bits = flags;
+  const int n_slots = static_cast<int>(ranks.size());
+  int total = 0;
+  for (int base = 0; base < n_slots; base += halo.slots_per_pass) {
+    Kokkos::parallel_for(
+        "ksph::dist::near_ranks", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+          double p[Dim];
+          for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
+          bits(i) = halo.near(cell(i), base, p);
+        });
+    for (int s = base; s < std::min(n_slots, base + halo.slots_per_pass); ++s) {
+      const int need = total + std::max(1, n);  // at most every particle per rank
+      if (!out.data())
+        out = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::send"),
+                               need + n / 4);
+      else if (static_cast<int>(out.extent(0)) < need)
+        Kokkos::resize(out, need + n / 4);
+      const auto dest = out;
+      const unsigned bit = 1u << (s - base);
+      const int at = total;
+      int count = 0;
+      Kokkos::parallel_scan(
+          "ksph::dist::pick_ghosts", Kokkos::RangePolicy<Space>(0, n),
+          KOKKOS_LAMBDA(int i, int& k, bool final) {
+            if (!(bits(i) & bit)) return;
+            if (final) dest(at + k) = i;
+            ++k;
+          },
+          count);
+      rows[ranks[s]] = count;
+      total += count;
+    }
+  }
+  return total;
 }
 // Slot i's (cell, id) in a bin on g (key: room for the two).
 template <class Space>
@@ -384,13 +414,18 @@ class Distribution {
 
   // Per domain cell, over every rank: the largest support(i) (a device functor)
   // of the particles of `of` (owned ones) in it. With cells: also each one's
-  // domain cell, in the order of `of` (for the next add_ghosts). One pass for both.
+  // domain cell, in the order of `of` (for the next add_ghosts; valid until the
+  // next call asking for them). One pass for both.
   template <class Support>
   std::vector<double> largest_support(const Particles& ps, const ActiveSet<Space>& of, const Support& support,
                                       IndexView<Space>* cells = nullptr) const {
-    Kokkos::View<double*, Space> most("ksph::dist::support", map_.cells());
-    IndexView<Space> c(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::cell"),
-                       cells ? std::max(1, of.count) : 0);
+    if (static_cast<int>(support_most_.extent(0)) != map_.cells())
+      support_most_ = Kokkos::View<double*, Space>("ksph::dist::support", map_.cells());
+    else
+      Kokkos::deep_copy(support_most_, 0.0);
+    const auto most = support_most_;
+    if (cells) grow(support_cells_, of.count, "ksph::dist::cell");
+    const IndexView<Space> c = cells ? support_cells_ : IndexView<Space>();
     const auto x = ps.position();
     const auto g = map_.grid();
     Kokkos::parallel_for(
@@ -438,18 +473,10 @@ class Distribution {
         cells ? *cells : detail::domain_cells<Dim, Space>(ps.position(), n_own_, map_.grid());
     // per rank near this one, a pass over the owned particles on the device (in rank
     // order, ascending within each): packed here, refreshed later
-    device_halo_.upload(halo);
-    std::vector<char> near(comm_.size(), 0);
-    for (const auto& t : halo.targets) near[t.rank] = 1;
+    const std::vector<int> near = device_halo_.upload(halo);
     rows_to_.assign(comm_.size(), 0);
-    n_send_ = 0;
-    grow(near_flags_, n_own_, "ksph::dist::near_flags");
-    for (int r = 0; r < comm_.size(); ++r) {
-      if (!near[r]) continue;
-      rows_to_[r] = detail::pick_ghosts_for<Dim, Space>(device_halo_, ps.position(), cell, n_own_, r,
-                                                        near_flags_, send_idx_, n_send_);
-      n_send_ += static_cast<int>(rows_to_[r]);
-    }
+    n_send_ = detail::pick_ghosts<Dim, Space>(device_halo_, near, ps.position(), cell, n_own_, near_flags_,
+                                              send_idx_, rows_to_);
     RecordBuffer<Space> arrived;
     n_ghost_ = exchange(ps, send_idx_, n_send_, rows_to_, arrived, rows_from_, sent);
     n_front_ = 0;
@@ -689,7 +716,9 @@ class Distribution {
   Store out_store_, in_store_;                 // message buffers (buffer())
   detail::SortKeyView<Space> key_{"ksph::dist::key"};  // the pivot's (cell, id)
   detail::DeviceHalo<Dim, Space> device_halo_;         // the last gathering's halo lists
-  IndexView<Space> near_flags_;                        // per owned particle: in one rank's halo
+  detail::FlagView<Space> near_flags_;                 // per owned particle: the nearby ranks' halos it is in
+  mutable Kokkos::View<double*, Space> support_most_;  // largest_support()'s per domain cell
+  mutable IndexView<Space> support_cells_;             // and per particle
   long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, halo_boxes_left_out_ = 0, recuts_ = 0;
   long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;

@@ -39,6 +39,15 @@ struct DomainGrid {
   }
 };
 
+// The halo's rule for one box (lo[Dim] then hi[Dim] at box): x lies within
+// width of it along every axis. Host lists and device ghost pick share it.
+template <int Dim>
+KOKKOS_INLINE_FUNCTION bool near_box(const double* box, double width, const double (&x)[Dim]) {
+  for (int d = 0; d < Dim; ++d)
+    if (!(x[d] >= box[d] - width && x[d] <= box[Dim + d] + width)) return false;
+  return true;
+}
+
 // For each domain cell a rank owns, the other ranks that may take some of its
 // particles as ghosts and their nearby cells' boxes (DomainMap::set_halo_widths).
 template <int Dim>
@@ -58,14 +67,8 @@ struct HaloLists {
   // most that far per axis (their support and the one cell a window may reach
   // past it), so every particle of every window they sweep is there, as on one rank.
   bool within(const Target& t, const double (&x)[Dim]) const {
-    for (int b = t.first; b < t.last; ++b) {
-      const double* lo = &boxes[2 * Dim * b];
-      const double* hi = lo + Dim;
-      const double width = widths[box_cells[b]];
-      bool near = true;
-      for (int d = 0; d < Dim && near; ++d) near = x[d] >= lo[d] - width && x[d] <= hi[d] + width;
-      if (near) return true;
-    }
+    for (int b = t.first; b < t.last; ++b)
+      if (near_box<Dim>(&boxes[2 * Dim * b], widths[box_cells[b]], x)) return true;
     return false;
   }
   // The same lists with only the boxes of the region's cells (flags per domain cell).
