@@ -21,6 +21,7 @@
 // Messages are rows of doubles (parallel/comm.hpp); rows keep the
 // sender's slot order, so what arrives never depends on timing.
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,6 +52,43 @@ template <int Dim, class Space>
 std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, const DomainGrid<Dim>& g) {
   auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), domain_cells<Dim, Space>(x, count, g));
   return std::vector<int>(hc.data(), hc.data() + count);
+}
+// The particles 0..n-1 whose domain cell another rank than me owns (owner:
+// per domain cell), ascending, with those ranks, to the host: after a drift
+// few leave, so only they cross. A pass puts each one's owner in rank_of, a
+// scan lists the leavers and their ranks in pairs (a scan may call its body
+// twice). rank_of, pairs: grown as needed.
+template <int Dim, class Space>
+void find_leavers(const CoordView<Dim, Space>& x, int n, const DomainGrid<Dim>& g,
+                  const IndexView<Space>& owner, int me, IndexView<Space>& rank_of, IndexView<Space>& pairs,
+                  std::vector<int>& leave, std::vector<int>& to) {
+  if (static_cast<int>(rank_of.extent(0)) < std::max(1, n)) {
+    rank_of = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::owner"),
+                               std::max(1, n + n / 4));
+    pairs = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::leavers"),
+                             2 * rank_of.extent(0));
+  }
+  const auto where = rank_of, list = pairs;
+  Kokkos::parallel_for(
+      "ksph::dist::owner", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
+        double p[Dim];
+        for (int d = 0; d < Dim; ++d) p[d] = x(i, d);
+        where(i) = owner(g.cell(p));
+      });
+  int count = 0;
+  Kokkos::parallel_scan(
+      "ksph::dist::leavers", Kokkos::RangePolicy<Space>(0, n),
+      KOKKOS_LAMBDA(int i, int& k, bool final) {
+        if (where(i) == me) return;
+        if (final) list(2 * k) = i, list(2 * k + 1) = where(i);
+        ++k;
+      },
+      count);
+  const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(),
+                                                     Kokkos::subview(pairs, Kokkos::make_pair(0, 2 * count)));
+  leave.resize(count);
+  to.resize(count);
+  for (int k = 0; k < count; ++k) leave[k] = h(2 * k), to[k] = h(2 * k + 1);
 }
 // Particles (weights empty) or their weights per domain cell.
 inline std::vector<double> cell_weights(const std::vector<int>& cells, const std::vector<double>& weights,
@@ -152,6 +190,7 @@ struct DeviceHalo {
   static constexpr int slots_per_pass = 32;  // bits of a flag word
   IndexView<Space> offsets, slot, first, last, box_cells;
   Kokkos::View<double*, typename Space::memory_space> boxes, widths;
+  Kokkos::View<double*, typename Space::memory_space> reach;  // per target: its boxes' widened bounds
 
   // Copies h in, into the Views of the last copy where they are large enough;
   // returns the ranks near this one, ascending (slot s is rank [s]).
@@ -161,9 +200,20 @@ struct DeviceHalo {
     std::sort(ranks.begin(), ranks.end());
     ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
     std::vector<int> s, f, l;
+    std::vector<double> bounds;  // lo[Dim], hi[Dim] per target
     for (const auto& t : h.targets) {
       s.push_back(static_cast<int>(std::lower_bound(ranks.begin(), ranks.end(), t.rank) - ranks.begin()));
       f.push_back(t.first), l.push_back(t.last);
+      double lo[Dim], hi[Dim];
+      for (int d = 0; d < Dim; ++d) lo[d] = HUGE_VAL, hi[d] = -HUGE_VAL;
+      for (int b = t.first; b < t.last; ++b) {
+        const double* box = &h.boxes[2 * Dim * b];
+        const double width = h.widths[h.box_cells[b]];
+        for (int d = 0; d < Dim; ++d)
+          lo[d] = std::min(lo[d], box[d] - width), hi[d] = std::max(hi[d], box[Dim + d] + width);
+      }
+      bounds.insert(bounds.end(), lo, lo + Dim);
+      bounds.insert(bounds.end(), hi, hi + Dim);
     }
     fill(offsets, h.offsets, "ksph::dist::halo_offsets");
     fill(slot, s, "ksph::dist::halo_slot");
@@ -172,6 +222,7 @@ struct DeviceHalo {
     fill(box_cells, h.box_cells, "ksph::dist::halo_box_cells");
     fill(boxes, h.boxes, "ksph::dist::halo_boxes");
     fill(widths, h.widths, "ksph::dist::halo_widths");
+    fill(reach, bounds, "ksph::dist::halo_reach");
     return ranks;
   }
   // Bit s - base set: x (in domain cell c) is within the halo of slot s
@@ -181,6 +232,7 @@ struct DeviceHalo {
     for (int k = offsets(c); k < offsets(c + 1); ++k) {
       const int s = slot(k) - base;
       if (s < 0 || s >= slots_per_pass) continue;
+      if (!near_box<Dim>(&reach(2 * Dim * k), 0.0, x)) continue;  // outside every box: most particles
       for (int b = first(k); b < last(k); ++b)
         if (near_box<Dim>(&boxes(2 * Dim * b), widths(box_cells(b)), x)) {
           bits |= 1u << s;
@@ -318,35 +370,30 @@ class Distribution {
   // Every rank holds the same particles: cut by their count, keep one's own.
   void keep_owned(Particles& ps) {
     const int n = static_cast<int>(ps.size());
-    const auto hc = cells_of(ps, n);
-    map_.cut(detail::cell_weights(hc, {}, map_.cells()));
-    std::vector<int> keep;
-    for (int i = 0; i < n; ++i)
-      if (map_.owners()[hc[i]] == comm_.rank()) keep.push_back(i);
-    compact(ps, keep);
+    map_.cut(detail::cell_weights(cells_of(ps, n), {}, map_.cells()));
+    std::vector<int> leave, to;
+    detail::find_leavers<Dim, Space>(ps.position(), n, map_.grid(), map_.owner_view(), comm_.rank(),
+                                     owner_of_, leavers_, leave, to);
+    compact(ps, leave);
     n_own_ = static_cast<int>(ps.size());
   }
 
   // After a drift: particles that left this rank's cells go to their new owners.
   void migrate(Particles& ps) {
     const int n = static_cast<int>(ps.size());
-    const auto hc = cells_of(ps, n);
-    std::vector<std::vector<int>> to(comm_.size());
-    std::vector<int> stay;
-    for (int i = 0; i < n; ++i) {
-      const int r = map_.owners()[hc[i]];
-      (r == comm_.rank() ? stay : to[r]).push_back(i);
-    }
-    std::vector<int> send;
-    std::vector<long> rows_to(comm_.size());
-    for (int r = 0; r < comm_.size(); ++r) {
-      rows_to[r] = static_cast<long>(to[r].size());
-      send.insert(send.end(), to[r].begin(), to[r].end());
-    }
+    std::vector<int> leave, to;
+    detail::find_leavers<Dim, Space>(ps.position(), n, map_.grid(), map_.owner_view(), comm_.rank(),
+                                     owner_of_, leavers_, leave, to);
+    // in rank order, ascending within a rank
+    std::vector<long> rows_to(comm_.size(), 0), at(comm_.size(), 0);
+    for (int r : to) ++rows_to[r];
+    for (int r = 1; r < comm_.size(); ++r) at[r] = at[r - 1] + rows_to[r - 1];
+    std::vector<int> send(leave.size());
+    for (std::size_t k = 0; k < leave.size(); ++k) send[at[to[k]]++] = leave[k];
     RecordBuffer<Space> arrived;
     const int got = exchange(ps, detail::to_device<Space>(send, "ksph::dist::pack"),
                              static_cast<int>(send.size()), rows_to, arrived, migrated_rows_);
-    compact(ps, stay);
+    compact(ps, leave);
     const int kept = static_cast<int>(ps.size());
     ps.resize(kept + got);
     if (got) Records::unpack(ps, arrived, kept, got);
@@ -688,17 +735,20 @@ class Distribution {
     }
   }
 
-  // Keeps particles keep[0..] (ascending) as 0..k-1: the kept ones beyond k
-  // fill the slots of those that go below k (their order changes no result, as in drop_ghosts).
-  void compact(Particles& ps, const std::vector<int>& keep) {
-    const int k = static_cast<int>(keep.size());
+  // Drops particles leave[0..] (ascending) and keeps the others as 0..k-1: the
+  // kept ones beyond k fill the slots of those that leave below k (their order
+  // changes no result, as in drop_ghosts). Host work O(leavers), not O(particles).
+  void compact(Particles& ps, const std::vector<int>& leave) {
+    const int n = static_cast<int>(ps.size()), k = n - static_cast<int>(leave.size());
     std::vector<int> holes, movers;
-    for (int i = 0, j = 0; i < k; ++i) {  // keep ascending: i is kept when it is the next entry
-      while (j < k && keep[j] < i) ++j;
-      if (j == k || keep[j] != i) holes.push_back(i);
+    std::size_t j = 0;
+    for (; j < leave.size() && leave[j] < k; ++j) holes.push_back(leave[j]);
+    for (int i = k; i < n; ++i) {  // the kept ones beyond k, ascending
+      if (j < leave.size() && leave[j] == i)
+        ++j;
+      else
+        movers.push_back(i);
     }
-    for (int j = k - 1; j >= 0 && keep[j] >= k; --j) movers.push_back(keep[j]);
-    std::reverse(movers.begin(), movers.end());
     if (!holes.empty())
       ps.move_rows(detail::to_device<Space>(holes, "ksph::dist::holes"),
                    detail::to_device<Space>(movers, "ksph::dist::movers"), static_cast<int>(holes.size()));
@@ -719,6 +769,7 @@ class Distribution {
   detail::FlagView<Space> near_flags_;                 // per owned particle: the nearby ranks' halos it is in
   mutable Kokkos::View<double*, Space> support_most_;  // largest_support()'s per domain cell
   mutable IndexView<Space> support_cells_;             // and per particle
+  IndexView<Space> owner_of_, leavers_;                // find_leavers(): per particle, per leaver
   long migrated_ = 0, ghost_rows_ = 0, ghost_sets_ = 0, halo_boxes_left_out_ = 0, recuts_ = 0;
   long bytes_sent_ = 0, bytes_received_ = 0, messages_sent_ = 0;  // counted in transfer()
   double imbalance_ = 1.0;

@@ -59,7 +59,8 @@ struct ForceFactors {
 template <int Dim, class Space>
 void prepare_forces(const ParticleSet<Dim, Space>& ps, const PhysicsOptions& o,
                     ForceFactors<Dim, Space>& ff) {
-  ff.allocate(ps.size(), o.conduction_active(), o.conductivity_switch_active());
+  // to the particles' capacity: reallocated only when their Views are, not at every ghost count
+  ff.allocate(ps.capacity(), o.conduction_active(), o.conductivity_switch_active());
   const auto f = FluidViews<Dim, Space>::from(ps);
   const auto F = ff;
   const bool grad_h = o.smoothing == SmoothingMode::Adaptive && o.gradient == Gradient::Kernel;

@@ -171,7 +171,7 @@ class ForceRecipe {
       pair_scratch_.owned_before = ghosts.owned_before();
     else
       pair_scratch_.owned_before = IndexView<Space>();
-    if (opt.conductivity_switch_active()) conductivity_.allocate(padded(n));
+    if (opt.conductivity_switch_active()) conductivity_.allocate(padded(ps.capacity()));
     with_force_scheme(opt, [&](auto scheme) { force_pass<decltype(scheme)>(ps, opt, pass, half_shell); });
     // alpha_D for the active particles' next evaluation (ghosts take it from their owners then)
     update_conductivity_switch<K>(ps, opt, active, elapsed, conductivity_);
@@ -182,8 +182,8 @@ class ForceRecipe {
   // for a half shell over every particle, of the particles ahead of i only.
   void force_reach(const Particles& ps, const ActiveSet<Space>& pass, bool half_shell = false) {
     const auto h = ps.scalar(Scalar::SmoothingLength);
-    if (search_.extent(0) < padded(ps.size()))
-      search_ = ScalarView<Space>("ksph::force::search", padded(ps.size()));
+    if (search_.extent(0) < padded(ps.capacity()))
+      search_ = ScalarView<Space>("ksph::force::search", padded(ps.capacity()));
     reach_.build(cells_, SupportRadius{h});
     if constexpr (Shapes::force == LoopShape::HalfShell) {
       if (half_shell) {
@@ -236,10 +236,12 @@ class ForceRecipe {
     }
   }
 
+  // Scratch per particle is sized to the particles' capacity: reallocated only
+  // when their Views are, not whenever the ghosts outnumber the last gathering's.
   void allocate(const Particles& ps) {
-    if (a_new_.extent(0) >= padded(ps.size())) return;
-    a_new_ = VectorView<Dim, Space>("ksph::a_new", padded(ps.size()));
-    if (ps.has(Scalar::ThermalRate)) rate_new_ = ScalarView<Space>("ksph::rate_new", padded(ps.size()));
+    if (a_new_.extent(0) >= padded(ps.capacity())) return;
+    a_new_ = VectorView<Dim, Space>("ksph::a_new", padded(ps.capacity()));
+    if (ps.has(Scalar::ThermalRate)) rate_new_ = ScalarView<Space>("ksph::rate_new", padded(ps.capacity()));
   }
 
   const CellList<Dim, Space>& cells() const { return cells_; }
