@@ -247,9 +247,9 @@ using FlagView = Kokkos::View<unsigned*, typename Space::memory_space>;
 // Lists in `out` (grown as needed) the owned particles 0..n-1 (domain cell
 // cell(i)) within the halo of each rank near this one: in rank order, ascending
 // within a rank (ranks: the slots' ranks, as upload() gave them); rows[r]: how
-// many for rank r; returns how many in all. One
-// halo test per particle (per 32 nearby ranks) into flag bits, then per rank a
-// scan over the flags: a scan may call its body twice.
+// many for rank r; returns how many in all. One halo test per particle (per
+// 32 nearby ranks) into flag bits, then per rank a scan over the flags: a scan
+// may call its body twice.
 template <int Dim, class Space>
 int pick_ghosts(const DeviceHalo<Dim, Space>& halo, const std::vector<int>& ranks,
                 const CoordView<Dim, Space>& x, const IndexView<Space>& cell, int n, FlagView<Space>& flags,
@@ -518,7 +518,7 @@ class Distribution {
     const HaloLists<Dim>& halo = region ? narrow : map_.halo();
     const IndexView<Space> cell =
         cells ? *cells : detail::domain_cells<Dim, Space>(ps.position(), n_own_, map_.grid());
-    // per rank near this one, a pass over the owned particles on the device (in rank
+    // the owned particles in each nearby rank's halo, picked on the device (in rank
     // order, ascending within each): packed here, refreshed later
     const std::vector<int> near = device_halo_.upload(halo);
     rows_to_.assign(comm_.size(), 0);
