@@ -53,6 +53,12 @@ std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, co
   auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), domain_cells<Dim, Space>(x, count, g));
   return std::vector<int>(hc.data(), hc.data() + count);
 }
+// v holds at least n entries (kept between calls: a fresh View per gathering costs page faults).
+template <class V>
+void grow(V& v, int n, const char* name) {
+  if (static_cast<int>(v.extent(0)) < std::max(1, n))
+    v = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)), std::max(1, n));
+}
 // The particles 0..n-1 whose domain cell another rank than me owns (owner:
 // per domain cell), ascending, with those ranks, to the host: after a drift
 // few leave, so only they cross. A pass puts each one's owner in rank_of, a
@@ -62,12 +68,8 @@ template <int Dim, class Space>
 void find_leavers(const CoordView<Dim, Space>& x, int n, const DomainGrid<Dim>& g,
                   const IndexView<Space>& owner, int me, IndexView<Space>& rank_of, IndexView<Space>& pairs,
                   std::vector<int>& leave, std::vector<int>& to) {
-  if (static_cast<int>(rank_of.extent(0)) < std::max(1, n)) {
-    rank_of = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::owner"),
-                               std::max(1, n + n / 4));
-    pairs = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::leavers"),
-                             2 * rank_of.extent(0));
-  }
+  grow(rank_of, n, "ksph::dist::owner");
+  grow(pairs, 2 * n, "ksph::dist::leavers");
   const auto where = rank_of, list = pairs;
   Kokkos::parallel_for(
       "ksph::dist::owner", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) {
@@ -254,9 +256,7 @@ template <int Dim, class Space>
 int pick_ghosts(const DeviceHalo<Dim, Space>& halo, const std::vector<int>& ranks,
                 const CoordView<Dim, Space>& x, const IndexView<Space>& cell, int n, FlagView<Space>& flags,
                 IndexView<Space>& out, std::vector<long>& rows) {
-  if (static_cast<int>(flags.extent(0)) < std::max(1, n))
-    flags = FlagView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "ksph::dist::near_flags"),
-                            std::max(1, n));
+  grow(flags, n, "ksph::dist::near_flags");
   const auto bits = flags;
   const int n_slots = static_cast<int>(ranks.size());
   int total = 0;
@@ -370,10 +370,11 @@ class Distribution {
   // Every rank holds the same particles: cut by their count, keep one's own.
   void keep_owned(Particles& ps) {
     const int n = static_cast<int>(ps.size());
-    map_.cut(detail::cell_weights(cells_of(ps, n), {}, map_.cells()));
-    std::vector<int> leave, to;
-    detail::find_leavers<Dim, Space>(ps.position(), n, map_.grid(), map_.owner_view(), comm_.rank(),
-                                     owner_of_, leavers_, leave, to);
+    const auto hc = cells_of(ps, n);
+    map_.cut(detail::cell_weights(hc, {}, map_.cells()));
+    std::vector<int> leave;
+    for (int i = 0; i < n; ++i)
+      if (map_.owners()[hc[i]] != comm_.rank()) leave.push_back(i);
     compact(ps, leave);
     n_own_ = static_cast<int>(ps.size());
   }
@@ -471,7 +472,7 @@ class Distribution {
     else
       Kokkos::deep_copy(support_most_, 0.0);
     const auto most = support_most_;
-    if (cells) grow(support_cells_, of.count, "ksph::dist::cell");
+    if (cells) detail::grow(support_cells_, of.count, "ksph::dist::cell");
     const IndexView<Space> c = cells ? support_cells_ : IndexView<Space>();
     const auto x = ps.position();
     const auto g = map_.grid();
@@ -529,8 +530,8 @@ class Distribution {
     n_front_ = 0;
     if (order && n_ghost_ > 0 && n_own_ > 0) {
       const auto pivot = detail::sort_key<Dim, Space>(ps.position(), ps.ids(), n_own_ / 2, *order, key_);
-      grow(ghost_dest_, n_ghost_, "ksph::dist::ghost_dest");
-      grow(ghost_ahead_, n_ghost_, "ksph::dist::ghost_ahead");
+      detail::grow(ghost_dest_, n_ghost_, "ksph::dist::ghost_dest");
+      detail::grow(ghost_ahead_, n_ghost_, "ksph::dist::ghost_ahead");
       n_front_ = detail::place_rows<Dim, Space>({arrived, *order, pivot.first, pivot.second}, n_ghost_,
                                                 n_own_, ghost_ahead_, ghost_dest_);
     }
@@ -547,12 +548,12 @@ class Distribution {
   // After ParticleSet::reorder(perm) (perm(s): the index slot s held before).
   void locate(const IndexView<Space>& perm) {
     const int n = n_own_ + n_ghost_;
-    grow(where_, n, "ksph::dist::where");
-    grow(owned_slots_, n, "ksph::dist::owned");
-    grow(send_slots_, n_send_, "ksph::dist::send_slots");
-    grow(ghost_slots_, n_ghost_, "ksph::dist::ghost_slots");
-    grow(owned_flag_, n, "ksph::dist::owned_flag");
-    grow(owned_before_, n + 1, "ksph::dist::owned_before");
+    detail::grow(where_, n, "ksph::dist::where");
+    detail::grow(owned_slots_, n, "ksph::dist::owned");
+    detail::grow(send_slots_, n_send_, "ksph::dist::send_slots");
+    detail::grow(ghost_slots_, n_ghost_, "ksph::dist::ghost_slots");
+    detail::grow(owned_flag_, n, "ksph::dist::owned_flag");
+    detail::grow(owned_before_, n + 1, "ksph::dist::owned_before");
     detail::locate_slots<Space>(perm, n, n_front_, n_own_, where_, owned_flag_, owned_before_, owned_slots_);
     detail::map_through<Space>(where_, send_idx_, n_front_, n_send_, send_slots_);
     if (n_front_)
@@ -681,12 +682,6 @@ class Distribution {
     if (store.extent(0) < need)
       store = Store(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)), need + need / 4);
     return RecordBuffer<Space>(store.data(), std::max(1L, rows), cols);
-  }
-
-  static void grow(IndexView<Space>& v, int n, const char* name) {
-    if (static_cast<int>(v.extent(0)) < std::max(1, n))
-      v = IndexView<Space>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
-                           std::max(1, n));
   }
 
   // Particles idx(0..count-1) (rows_to[r] for rank r, in rank order) as records (of the
