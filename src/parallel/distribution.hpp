@@ -53,11 +53,13 @@ std::vector<int> host_domain_cells(const CoordView<Dim, Space>& x, int count, co
   auto hc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), domain_cells<Dim, Space>(x, count, g));
   return std::vector<int>(hc.data(), hc.data() + count);
 }
-// v holds at least n entries (kept between calls: a fresh View per gathering costs page faults).
+// v holds at least n entries, kept between calls (a fresh View per gathering
+// costs page faults); a new one has room for a quarter more, as the counts
+// change a little every gathering.
 template <class V>
-void grow(V& v, int n, const char* name) {
-  if (static_cast<int>(v.extent(0)) < std::max(1, n))
-    v = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)), std::max(1, n));
+void grow(V& v, std::size_t n, const char* name) {
+  n = std::max<std::size_t>(1, n);
+  if (v.extent(0) < n) v = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)), n + n / 4);
 }
 // The particles 0..n-1 whose domain cell another rank than me owns (owner:
 // per domain cell), ascending, with those ranks, to the host: after a drift
@@ -99,14 +101,10 @@ inline std::vector<double> cell_weights(const std::vector<int>& cells, const std
   for (std::size_t i = 0; i < cells.size(); ++i) w[cells[i]] += weights.empty() ? 1.0 : weights[i];
   return w;
 }
-// A host vector into a device View, in the View's own memory where it is large
-// enough (with room for a quarter more: sizes change every gathering, and a
-// fresh allocation costs page faults on the host).
+// A host vector into a device View, in the View's own memory where it is large enough (grow()).
 template <class V, class T>
 void fill(V& v, const std::vector<T>& values, const char* name) {
-  if (v.extent(0) < std::max<std::size_t>(1, values.size()))
-    v = V(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)),
-          std::max<std::size_t>(1, values.size() + values.size() / 4));
+  grow(v, values.size(), name);
   auto h = Kokkos::create_mirror_view(v);
   for (std::size_t k = 0; k < values.size(); ++k) h(k) = values[k];
   Kokkos::deep_copy(v, h);
