@@ -676,9 +676,7 @@ class Distribution {
   // Valid until the next call with the same store.
   using Store = Kokkos::View<double*, typename Space::memory_space>;
   static RecordBuffer<Space> buffer(Store& store, long rows, int cols, const char* name) {
-    const std::size_t need = static_cast<std::size_t>(std::max(1L, rows)) * cols;
-    if (store.extent(0) < need)
-      store = Store(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)), need + need / 4);
+    detail::grow(store, static_cast<std::size_t>(std::max(1L, rows)) * cols, name);
     return RecordBuffer<Space>(store.data(), std::max(1L, rows), cols);
   }
 
